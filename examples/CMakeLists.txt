@@ -1,0 +1,8 @@
+# Small programs a user copies from. rteb_add_example(<name> <deps...>) builds examples/<name>.cpp.
+function(rteb_add_example name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_compile_definitions(${name} PRIVATE RTEB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endfunction()
+
+rteb_add_example(load_map rteb::core)

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <cmath>
+
+namespace rteb {
+
+/// pi, as a double.
+inline constexpr double kPi = 3.14159265358979323846;
+/// 2 pi, as a double.
+inline constexpr double kTwoPi = 2.0 * kPi;
+
+/// Wraps an angle in radians to (-pi, pi]. Non-finite input is returned unchanged, so that
+/// callers' NaN checks still see it.
+inline double WrapAngle(double angle_rad) {
+  if (!std::isfinite(angle_rad)) return angle_rad;
+  double wrapped = std::remainder(angle_rad, kTwoPi);  // in [-pi, pi]
+  if (wrapped <= -kPi) wrapped += kTwoPi;
+  return wrapped;
+}
+
+/// The signed smallest rotation from `from_rad` to `to_rad`, in (-pi, pi].
+inline double AngleDiff(double to_rad, double from_rad) { return WrapAngle(to_rad - from_rad); }
+
+}  // namespace rteb

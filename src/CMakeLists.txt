@@ -1,0 +1,20 @@
+# One subdirectory, one component target (see docs/architecture in README). Components depend
+# downwards only: core <- voronoi <- {hybrid_astar, smoother, teb} <- planner;
+# goal_aligner and hal depend on core alone.
+add_subdirectory(core)
+add_subdirectory(voronoi)
+add_subdirectory(hybrid_astar)
+add_subdirectory(smoother)
+add_subdirectory(teb)
+add_subdirectory(goal_aligner)
+add_subdirectory(hal)
+add_subdirectory(planner)
+
+# The umbrella target: everything.
+add_library(rteb_rteb INTERFACE)
+get_property(rteb_components GLOBAL PROPERTY RTEB_COMPONENTS)
+foreach(component IN LISTS rteb_components)
+  target_link_libraries(rteb_rteb INTERFACE rteb::${component})
+endforeach()
+set_target_properties(rteb_rteb PROPERTIES EXPORT_NAME rteb)
+add_library(rteb::rteb ALIAS rteb_rteb)

@@ -1,0 +1,83 @@
+// rteb_map_info: loads map files (ROS map_server YAML or Moving AI .map) and reports what they
+// hold, including the MRPB start/goal poses of a `config.txt` beside the map and whether the
+// Hunter 2.0 footprint is free there.
+//
+//   rteb_map_info MAP [MAP...]
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <rteb/core.hpp>
+
+namespace {
+
+struct PosePair {
+  rteb::Pose2 start, goal;
+};
+
+// Reads `initial_pose_x/y/a` and `goal_pose_x/y/a` launch-file lines, one block per test.
+std::vector<PosePair> ReadMrpbConfig(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<PosePair> pairs;
+  const std::regex line_re("name=\"(initial|goal)_pose_([xya])\"\\s+default=\"([-0-9.eE+]+)\"");
+  double v[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  int seen = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, line_re)) continue;
+    const int which = m[1] == "initial" ? 0 : 1;
+    const int axis = m[2] == "x" ? 0 : (m[2] == "y" ? 1 : 2);
+    v[which][axis] = std::stod(m[3]);
+    if (++seen == 6) {
+      pairs.push_back({rteb::Pose2(v[0][0], v[0][1], v[0][2]), rteb::Pose2(v[1][0], v[1][1], v[1][2])});
+      seen = 0;
+    }
+  }
+  return pairs;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: rteb_map_info MAP.yaml|MAP.map [...]\n");
+    return 2;
+  }
+  std::printf("rteb %s\n", rteb::kVersion);
+  const rteb::Footprint body = rteb::Footprint::Hunter2();
+  int failures = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string path = argv[i];
+    rteb::Result<rteb::OccupancyGrid> map = EndsWith(path, ".map") ? rteb::LoadMovingAiMap(path) : rteb::LoadRosMap(path);
+    if (!map) {
+      std::fprintf(stderr, "error: %s\n", map.error().c_str());
+      ++failures;
+      continue;
+    }
+    const rteb::OccupancyGrid& g = map.value();
+    const double area = g.width() * g.height() * g.resolution() * g.resolution();
+    std::printf("%s\n  %d x %d cells at %.3f m (%.1f m^2), origin (%.2f, %.2f, %.2f)\n", path.c_str(), g.width(),
+                g.height(), g.resolution(), area, g.origin().x(), g.origin().y(), g.origin().theta());
+    std::printf("  free %.1f %%, occupied %.1f %%, unknown %.1f %%\n", 100.0 * g.Count(rteb::CellState::kFree) / g.size(),
+                100.0 * g.Count(rteb::CellState::kOccupied) / g.size(),
+                100.0 * g.Count(rteb::CellState::kUnknown) / g.size());
+    const std::string config = path.substr(0, path.find_last_of('/') + 1) + "config.txt";
+    const auto pairs = ReadMrpbConfig(config);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const bool s_hit = rteb::FootprintCollides(g, body, pairs[k].start);
+      const bool g_hit = rteb::FootprintCollides(g, body, pairs[k].goal);
+      std::printf("  test %zu: start (%.2f, %.2f, %.2f) %s, goal (%.2f, %.2f, %.2f) %s, %.1f m apart\n", k + 1,
+                  pairs[k].start.x(), pairs[k].start.y(), pairs[k].start.theta(), s_hit ? "BLOCKED" : "free",
+                  pairs[k].goal.x(), pairs[k].goal.y(), pairs[k].goal.theta(), g_hit ? "BLOCKED" : "free",
+                  rteb::Distance(pairs[k].start, pairs[k].goal));
+    }
+  }
+  return failures == 0 ? 0 : 1;
+}
