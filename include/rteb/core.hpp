@@ -4,6 +4,7 @@
 #include "rteb/core/ackermann_model.hpp"
 #include "rteb/core/angle.hpp"
 #include "rteb/core/collision.hpp"
+#include "rteb/core/field2d.hpp"
 #include "rteb/core/footprint.hpp"
 #include "rteb/core/map_io.hpp"
 #include "rteb/core/occupancy_grid.hpp"
