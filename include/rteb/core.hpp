@@ -8,6 +8,7 @@
 #include "rteb/core/footprint.hpp"
 #include "rteb/core/map_io.hpp"
 #include "rteb/core/occupancy_grid.hpp"
+#include "rteb/core/path.hpp"
 #include "rteb/core/pose2.hpp"
 #include "rteb/core/result.hpp"
 #include "rteb/core/trajectory.hpp"

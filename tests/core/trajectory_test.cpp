@@ -19,3 +19,27 @@ TEST(Trajectory, DurationAndLength) {
 
 }  // namespace
 }  // namespace rteb
+
+#include "rteb/core/path.hpp"
+
+namespace rteb {
+namespace {
+
+TEST(Path, LengthAndCusps) {
+  Path p;
+  EXPECT_TRUE(p.Cusps().empty());
+  p.poses = {{Pose2(0, 0, 0), Direction::kForward},
+             {Pose2(1, 0, 0), Direction::kForward},
+             {Pose2(2, 0, 0), Direction::kReverse},
+             {Pose2(1, 0, 0), Direction::kReverse},
+             {Pose2(0, 0, 0), Direction::kForward},
+             {Pose2(0, 1, 0), Direction::kForward}};
+  EXPECT_DOUBLE_EQ(p.Length(), 5.0);
+  const auto cusps = p.Cusps();
+  ASSERT_EQ(cusps.size(), 2u);
+  EXPECT_EQ(cusps[0], 2u);
+  EXPECT_EQ(cusps[1], 4u);
+}
+
+}  // namespace
+}  // namespace rteb
