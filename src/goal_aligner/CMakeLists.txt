@@ -1,2 +1,2 @@
-# rteb::goal_aligner: intermediate-pose goal alignment. (Still to come.)
+# rteb::goal_aligner: intermediate-pose goal alignment (header-only).
 rteb_add_component(NAME goal_aligner PUBLIC_DEPS rteb::core)
