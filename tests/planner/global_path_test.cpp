@@ -1,0 +1,72 @@
+#include "rteb/planner/global_path.hpp"
+
+#include <gtest/gtest.h>
+
+namespace rteb {
+namespace {
+
+TEST(RouteFollower, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(RouteFollower::Options().IsValid(&why)) << why;
+  RouteFollower::Options bad;
+  bad.spacing_m = 0.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("spacing_m"), std::string::npos);
+}
+
+TEST(RouteFollower, StraightSegmentsThroughTheWaypoints) {
+  RouteFollower f;
+  f.SetRoute({Pose2(10, 0, 0), Pose2(10, 10, kPi / 2)});
+  const GlobalPath p = f.Update(Pose2(0, 0, 0));
+  ASSERT_GE(p.size(), 200u);
+  EXPECT_NEAR(p.front().x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.back().x(), 10.0, 1e-12);
+  EXPECT_NEAR(p.back().y(), 10.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.back().theta(), kPi / 2);
+  for (std::size_t i = 1; i < p.size(); ++i) EXPECT_LE(Distance(p[i - 1], p[i]), 0.1 + 1e-9);
+  // The corner at (10, 0) is on the path: first leg heads east, second north.
+  EXPECT_NEAR(p[10].theta(), 0.0, 1e-12);
+  EXPECT_NEAR(p[150].theta(), kPi / 2, 1e-12);
+}
+
+TEST(RouteFollower, SkipsWaypointsWithinTheRadiusButNeverTheGoal) {
+  RouteFollower f;
+  f.SetRoute({Pose2(5, 0, 0), Pose2(10, 0, 0), Pose2(12, 0, 0)});
+  f.Update(Pose2(0, 0, 0));
+  EXPECT_EQ(f.next_waypoint(), 0u);
+  f.Update(Pose2(3.5, 0.5, 0));  // 1.58 m from the first waypoint
+  EXPECT_EQ(f.next_waypoint(), 1u);
+  const GlobalPath p = f.Update(Pose2(11.0, 0.0, 0));
+  EXPECT_EQ(f.next_waypoint(), 2u);  // the goal stays even though it is within 2 m
+  EXPECT_NEAR(p.back().x(), 12.0, 1e-12);
+  // Once skipped, a waypoint does not come back when the robot moves away again.
+  f.Update(Pose2(0, 0, 0));
+  EXPECT_EQ(f.next_waypoint(), 2u);
+  RouteFollower empty;
+  EXPECT_TRUE(empty.Update(Pose2()).empty());
+}
+
+TEST(SelectLocalGoal, FarthestFreePoseInsideTheWindow) {
+  OccupancyGrid map(100, 100, 0.1, Pose2(-5.0, -5.0, 0.0));  // 10 m window centred on the robot
+  RouteFollower f;
+  f.SetRoute({Pose2(20, 0, 0)});
+  const GlobalPath path = f.Update(Pose2(0, 0, 0));
+  const Footprint fp = Footprint::Hunter2();
+  const long free_goal = SelectLocalGoal(path, map, fp, 1.0, 100.0);
+  ASSERT_GE(free_goal, 0);
+  EXPECT_NEAR(path[static_cast<std::size_t>(free_goal)].x(), 4.0, 0.11);  // 1 m margin to the edge at x = 5
+  // An obstacle around x = 3.5 pulls the goal back in front of it.
+  for (int y = 45; y < 55; ++y)
+    for (int x = 82; x < 88; ++x) map.Set(x, y, CellState::kOccupied);
+  const long blocked = SelectLocalGoal(path, map, fp, 1.0, 100.0);
+  ASSERT_GE(blocked, 0);
+  const double gx = path[static_cast<std::size_t>(blocked)].x();
+  EXPECT_TRUE(gx < 3.2 - 0.815 || gx > 3.8 + 0.165) << gx;
+  EXPECT_FALSE(FootprintCollides(map, fp, path[static_cast<std::size_t>(blocked)]));
+  // A length limit.
+  const long near = SelectLocalGoal(path, map, fp, 1.0, 1.0);
+  EXPECT_NEAR(path[static_cast<std::size_t>(near)].x(), 1.0, 0.11);
+}
+
+}  // namespace
+}  // namespace rteb
