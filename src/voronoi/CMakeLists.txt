@@ -1,2 +1,5 @@
-# rteb::voronoi: distance map, Voronoi diagram and field. (Headers still to come.)
-rteb_add_component(NAME voronoi PUBLIC_DEPS rteb::core)
+# rteb::voronoi: distance map (exact EDT + incremental updates), Voronoi diagram, d_vor and the
+# Voronoi field, with interpolated queries.
+rteb_add_component(NAME voronoi
+  SOURCES distance_map.cpp site_distance_transform.cpp
+  PUBLIC_DEPS rteb::core)

@@ -1,0 +1,467 @@
+#include "rteb/voronoi/distance_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "site_distance_transform.hpp"
+
+namespace rteb {
+
+using voronoi_internal::kInfSq;
+using voronoi_internal::kNoLabel;
+using voronoi_internal::kRing;
+using voronoi_internal::Label;
+using voronoi_internal::SiteDistanceTransform;
+
+namespace {
+
+inline std::int64_t Sq(std::int64_t v) { return v * v; }
+
+class MapFieldView final : public Field2D {
+ public:
+  enum class Kind { kDistance, kVoronoi };
+  MapFieldView(const DistanceMap::Impl* map, Kind kind) : map_(map), kind_(kind) {}
+  double Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient) const override;
+
+ private:
+  const DistanceMap::Impl* map_;
+  Kind kind_;
+};
+
+}  // namespace
+
+struct DistanceMap::Impl {
+  explicit Impl(const Options& o)
+      : options(o), distance_view(this, MapFieldView::Kind::kDistance), voronoi_view(this, MapFieldView::Kind::kVoronoi) {}
+
+  Options options;
+  bool built = false;
+  int w = 0;
+  int h = 0;
+  int stride = 0;
+  double res = 1.0;
+  Pose2 origin;
+  std::string frame_id = "map";
+  bool wall = false;
+  float distance_ceiling_m = 0.0f;
+  double cos_min_angle = 0.0;
+
+  SiteDistanceTransform obstacles;
+  SiteDistanceTransform voronoi;
+  std::vector<float> dist_m;  // padded; ring per the outside policy
+  std::vector<float> field;   // padded; ring per the outside policy
+  std::vector<std::uint8_t> mark;  // padded scratch for Update
+  std::vector<std::uint32_t> changed_obstacles;
+  std::vector<std::uint32_t> changed_voronoi;
+  std::vector<std::uint32_t> candidates;
+  std::size_t last_changed = 0;
+
+  MapFieldView distance_view;
+  MapFieldView voronoi_view;
+
+  std::size_t Pad(int x, int y) const { return obstacles.Pad(x, y); }
+
+  float DistanceOf(std::size_t p) const {
+    const std::int32_t sq = obstacles.sqdist(p);
+    return sq == kInfSq ? std::numeric_limits<float>::infinity()
+                        : static_cast<float>(std::sqrt(static_cast<double>(sq)) * res);
+  }
+
+  // Lau et al.'s rule over the 4-neighbourhood (see the class comment).
+  bool IsVoronoiCell(std::size_t p, int x, int y) const {
+    const std::int32_t* sqd = obstacles.sqdist_data();
+    const Label* lab = obstacles.label_data();
+    const std::uint8_t* fl = obstacles.flags_data();
+    const std::int32_t sq = sqd[p];
+    if (sq == 0 || sq == kInfSq) return false;
+    const Label lc = lab[p];
+    const std::ptrdiff_t off[4] = {1, -1, stride, -stride};
+    const int dx[4] = {1, -1, 0, 0};
+    const int dy[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + off[k]);
+      if (fl[n] & kRing) continue;
+      const std::int32_t sqn = sqd[n];
+      if (sqn == 0 || sqn == kInfSq) continue;
+      const Label ln = lab[n];
+      if (std::abs(lc.x - ln.x) <= 1 && std::abs(lc.y - ln.y) <= 1) continue;
+      const std::int64_t stab_c = Sq(x - ln.x) + Sq(y - ln.y) - sq;
+      const std::int64_t stab_n = Sq(x + dx[k] - lc.x) + Sq(y + dy[k] - lc.y) - sqn;
+      if (stab_c > stab_n) continue;
+      if (options.prune_spurs) {
+        const std::int64_t ax = lc.x - x, ay = lc.y - y, bx = ln.x - x, by = ln.y - y;
+        const double dot = static_cast<double>(ax * bx + ay * by);
+        const double norms = std::sqrt(static_cast<double>(ax * ax + ay * ay) * static_cast<double>(bx * bx + by * by));
+        if (dot > cos_min_angle * norms) continue;
+      }
+      return true;
+    }
+    return false;
+  }
+
+  float FieldOf(std::size_t p) const {
+    const double d = dist_m[p];
+    const double d_max = options.d_obs_max_m;
+    if (!(d < d_max)) return 0.0f;
+    if (d <= 0.0) return 1.0f;
+    const std::int32_t vs = voronoi.sqdist(p);
+    const double a = options.falloff == VoronoiFalloff::kPaper ? 1.0 - (d / d_max) * (d / d_max)
+                                                               : ((d_max - d) / d_max) * ((d_max - d) / d_max);
+    const double s = options.lambda_v_m / (options.lambda_v_m + d);
+    double r = 1.0;
+    if (vs != kInfSq) {
+      const double dv = std::sqrt(static_cast<double>(vs)) * res;
+      r = dv / (d + dv);
+    }
+    return static_cast<float>(a * s * r);
+  }
+
+  void FillRing(std::vector<float>* a, float wall_value) const {
+    float* v = a->data();
+    auto src = [&](int x, int y) { return wall ? wall_value : v[Pad(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1))]; };
+    for (int x = -1; x <= w; ++x) {
+      v[Pad(x, -1)] = src(x, 0);
+      v[Pad(x, h)] = src(x, h - 1);
+    }
+    for (int y = 0; y < h; ++y) {
+      v[Pad(-1, y)] = src(0, y);
+      v[Pad(w, y)] = src(w - 1, y);
+    }
+  }
+
+  void BuildVoronoiAndField() {
+    voronoi.Reset(w, h, /*ring_sites=*/false, kInfSq);
+    for (int y = 0; y < h; ++y) {
+      std::size_t p = Pad(0, y);
+      for (int x = 0; x < w; ++x, ++p) {
+        dist_m[p] = DistanceOf(p);
+        if (IsVoronoiCell(p, x, y)) voronoi.SetSiteFlag(p, true);
+      }
+    }
+    voronoi.FullBuild();
+    for (int y = 0; y < h; ++y) {
+      std::size_t p = Pad(0, y);
+      for (int x = 0; x < w; ++x, ++p) field[p] = FieldOf(p);
+    }
+    FillRing(&dist_m, 0.0f);
+    FillRing(&field, 1.0f);
+  }
+};
+
+namespace {
+
+// Catmull-Rom weights and their derivatives for samples at -1, 0, 1, 2 and t in [0, 1).
+inline void CubicWeights(double t, double w[4], double dw[4]) {
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  w[0] = 0.5 * (-t + 2.0 * t2 - t3);
+  w[1] = 0.5 * (2.0 - 5.0 * t2 + 3.0 * t3);
+  w[2] = 0.5 * (t + 4.0 * t2 - 3.0 * t3);
+  w[3] = 0.5 * (-t2 + t3);
+  dw[0] = 0.5 * (-1.0 + 4.0 * t - 3.0 * t2);
+  dw[1] = 0.5 * (-10.0 * t + 9.0 * t2);
+  dw[2] = 0.5 * (1.0 + 8.0 * t - 9.0 * t2);
+  dw[3] = 0.5 * (-2.0 * t + 3.0 * t2);
+}
+
+// Clamps to [lo, hi]; NaN goes to lo.
+inline double ClampCoord(double v, double lo, double hi) { return v > lo ? (v < hi ? v : hi) : lo; }
+
+double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient) const {
+  const DistanceMap::Impl& m = *map_;
+  const bool distance = kind_ == Kind::kDistance;
+  if (!m.built) {
+    if (gradient != nullptr) gradient->setZero();
+    return distance ? 0.0 : 1.0;
+  }
+  const float* data = distance ? m.dist_m.data() : m.field.data();
+  const float cap = distance ? m.distance_ceiling_m : 1.0f;
+  const double c = std::cos(m.origin.theta());
+  const double s = std::sin(m.origin.theta());
+  const double dx = x_m - m.origin.x();
+  const double dy = y_m - m.origin.y();
+  // Lattice coordinates: sample (i, j) sits at the centre of cell (i, j). Beyond [-3, w + 1]
+  // every sample index clamps to the ring, so clamping the coordinate changes nothing.
+  const double u = ClampCoord((c * dx + s * dy) / m.res - 0.5, -3.0, m.w + 1.0);
+  const double v = ClampCoord((c * dy - s * dx) / m.res - 0.5, -3.0, m.h + 1.0);
+  const double fu = std::floor(u);
+  const double fv = std::floor(v);
+  const int i0 = static_cast<int>(fu);
+  const int j0 = static_cast<int>(fv);
+  double wx[4], dwx[4], wy[4], dwy[4];
+  CubicWeights(u - fu, wx, dwx);
+  CubicWeights(v - fv, wy, dwy);
+  std::size_t col[4];
+  for (int k = 0; k < 4; ++k) col[k] = static_cast<std::size_t>(std::clamp(i0 - 1 + k, -1, m.w) + 1);
+  double value = 0.0, du = 0.0, dv = 0.0;
+  for (int r = 0; r < 4; ++r) {
+    const int j = std::clamp(j0 - 1 + r, -1, m.h);
+    const float* row = data + static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(m.stride);
+    double rv = 0.0, rd = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double sample = std::min(row[col[k]], cap);
+      rv += wx[k] * sample;
+      rd += dwx[k] * sample;
+    }
+    value += wy[r] * rv;
+    du += wy[r] * rd;
+    dv += dwy[r] * rv;
+  }
+  if (gradient != nullptr) {
+    // d/d(world) = R * d/d(grid) / resolution.
+    *gradient = Eigen::Vector2d(c * du - s * dv, s * du + c * dv) / m.res;
+  }
+  return value;
+}
+
+Status CheckCell(const DistanceMap::Impl& m, CellIndex cell, const char* what) {
+  if (!m.built) return Status::Error(std::string("DistanceMap::") + what + ": the map is not built (call Build first)");
+  if (cell.x < 0 || cell.y < 0 || cell.x >= m.w || cell.y >= m.h)
+    return Status::Error(std::string("DistanceMap::") + what + ": cell (" + std::to_string(cell.x) + ", " +
+                         std::to_string(cell.y) + ") is outside the " + std::to_string(m.w) + " x " +
+                         std::to_string(m.h) + " grid");
+  return Status::Ok();
+}
+
+}  // namespace
+
+DistanceMap::DistanceMap(const Options& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  impl_ = std::make_unique<Impl>(options);
+  RefreshCache();
+}
+
+DistanceMap::~DistanceMap() = default;
+
+DistanceMap::DistanceMap(DistanceMap&& other) noexcept : impl_(std::move(other.impl_)) {
+  RefreshCache();
+  other.RefreshCache();
+}
+
+DistanceMap& DistanceMap::operator=(DistanceMap&& other) noexcept {
+  if (this != &other) {
+    impl_ = std::move(other.impl_);
+    RefreshCache();
+    other.RefreshCache();
+  }
+  return *this;
+}
+
+const DistanceMap::Options& DistanceMap::options() const { return impl_->options; }
+
+void DistanceMap::RefreshCache() {
+  if (impl_ == nullptr || !impl_->built) {
+    dist_ = nullptr;
+    width_ = height_ = stride_ = 0;
+    width_d_ = height_d_ = 0.0;
+    resolution_ = inv_resolution_ = 1.0;
+    origin_x_ = origin_y_ = sin_ = 0.0;
+    cos_ = 1.0;
+    origin_ = Pose2();
+    frame_id_ = impl_ != nullptr ? impl_->frame_id : std::string("map");
+    return;
+  }
+  const Impl& m = *impl_;
+  dist_ = m.dist_m.data();
+  width_ = m.w;
+  height_ = m.h;
+  stride_ = m.stride;
+  width_d_ = m.w;
+  height_d_ = m.h;
+  resolution_ = m.res;
+  inv_resolution_ = 1.0 / m.res;
+  origin_ = m.origin;
+  origin_x_ = m.origin.x();
+  origin_y_ = m.origin.y();
+  cos_ = std::cos(m.origin.theta());
+  sin_ = std::sin(m.origin.theta());
+  frame_id_ = m.frame_id;
+}
+
+Status DistanceMap::Build(const OccupancyGrid& grid) {
+  Impl& m = *impl_;
+  if (grid.empty()) {
+    m.built = false;
+    RefreshCache();
+    return Status::Error("DistanceMap::Build: the grid is empty");
+  }
+  if (grid.width() > kMaxSide || grid.height() > kMaxSide) {
+    m.built = false;
+    RefreshCache();
+    return Status::Error("DistanceMap::Build: grid of " + std::to_string(grid.width()) + " x " +
+                         std::to_string(grid.height()) + " cells exceeds kMaxSide = " + std::to_string(kMaxSide));
+  }
+  m.w = grid.width();
+  m.h = grid.height();
+  m.stride = m.w + 2;
+  m.res = grid.resolution();
+  m.origin = grid.origin();
+  m.frame_id = grid.frame_id();
+  m.wall = m.options.outside == OutsideMapPolicy::kWall;
+  m.cos_min_angle = std::cos(m.options.spur_min_angle_rad);
+  std::int64_t max_sq = kInfSq;
+  if (std::isfinite(m.options.max_distance_m)) {
+    const double cells = m.options.max_distance_m / m.res;
+    max_sq = cells * cells >= static_cast<double>(kInfSq) ? kInfSq : static_cast<std::int64_t>(std::floor(cells * cells));
+    m.distance_ceiling_m = static_cast<float>(m.options.max_distance_m);
+  } else {
+    m.distance_ceiling_m = static_cast<float>(std::hypot(m.w + 1.0, m.h + 1.0) * m.res);
+  }
+  m.obstacles.Reset(m.w, m.h, m.wall, max_sq);
+  const bool unknown_blocks = m.options.unknown_cells == UnknownCellPolicy::kObstacle;
+  const CellState* cells = grid.cells().data();
+  for (int y = 0; y < m.h; ++y) {
+    const CellState* row = cells + static_cast<std::size_t>(y) * m.w;
+    const std::size_t p0 = m.Pad(0, y);
+    for (int x = 0; x < m.w; ++x) {
+      const bool site = row[x] == CellState::kOccupied || (unknown_blocks && row[x] == CellState::kUnknown);
+      if (site) m.obstacles.SetSiteFlag(p0 + x, true);
+    }
+  }
+  m.obstacles.FullBuild();
+  const std::size_t n = static_cast<std::size_t>(m.w + 2) * static_cast<std::size_t>(m.h + 2);
+  m.dist_m.resize(n);
+  m.field.resize(n);
+  m.mark.assign(n, 0);
+  m.BuildVoronoiAndField();
+  m.built = true;
+  m.last_changed = 0;
+  RefreshCache();
+  return Status::Ok();
+}
+
+Status DistanceMap::Occupy(CellIndex cell) {
+  Status st = CheckCell(*impl_, cell, "Occupy");
+  if (!st.ok()) return st;
+  impl_->obstacles.AddSite(cell.x, cell.y);
+  return Status::Ok();
+}
+
+Status DistanceMap::Clear(CellIndex cell) {
+  Status st = CheckCell(*impl_, cell, "Clear");
+  if (!st.ok()) return st;
+  impl_->obstacles.RemoveSite(cell.x, cell.y);
+  return Status::Ok();
+}
+
+Status DistanceMap::ExchangeObstacles(const std::vector<CellIndex>& added, const std::vector<CellIndex>& removed) {
+  for (const CellIndex& c : added) {
+    Status st = CheckCell(*impl_, c, "ExchangeObstacles (added)");
+    if (!st.ok()) return st;
+  }
+  for (const CellIndex& c : removed) {
+    Status st = CheckCell(*impl_, c, "ExchangeObstacles (removed)");
+    if (!st.ok()) return st;
+  }
+  for (const CellIndex& c : removed) impl_->obstacles.RemoveSite(c.x, c.y);
+  for (const CellIndex& c : added) impl_->obstacles.AddSite(c.x, c.y);
+  return Status::Ok();
+}
+
+Status DistanceMap::Update() {
+  Impl& m = *impl_;
+  if (!m.built) return Status::Error("DistanceMap::Update: the map is not built (call Build first)");
+  m.changed_obstacles.clear();
+  m.obstacles.Propagate(&m.changed_obstacles);
+  const std::uint8_t* fl = m.obstacles.flags_data();
+  const std::uint32_t stride = static_cast<std::uint32_t>(m.stride);
+  m.candidates.clear();
+  for (std::uint32_t p : m.changed_obstacles) {
+    m.dist_m[p] = m.DistanceOf(p);
+    const std::uint32_t around[5] = {p, p + 1, p - 1, p + stride, p - stride};
+    for (std::uint32_t q : around) {
+      if ((fl[q] & kRing) || m.mark[q]) continue;
+      m.mark[q] = 1;
+      m.candidates.push_back(q);
+    }
+  }
+  for (std::uint32_t q : m.candidates) {
+    m.mark[q] = 0;
+    const int x = static_cast<int>(q % stride) - 1;
+    const int y = static_cast<int>(q / stride) - 1;
+    const bool now = m.IsVoronoiCell(q, x, y);
+    if (now != m.voronoi.IsSite(q)) {
+      if (now) {
+        m.voronoi.AddSite(x, y);
+      } else {
+        m.voronoi.RemoveSite(x, y);
+      }
+    }
+  }
+  m.changed_voronoi.clear();
+  m.voronoi.Propagate(&m.changed_voronoi);
+  for (std::uint32_t p : m.changed_obstacles) m.field[p] = m.FieldOf(p);
+  for (std::uint32_t p : m.changed_voronoi) m.field[p] = m.FieldOf(p);
+  m.obstacles.ClearChangedFlags(m.changed_obstacles);
+  m.voronoi.ClearChangedFlags(m.changed_voronoi);
+  if (!m.wall && (!m.changed_obstacles.empty() || !m.changed_voronoi.empty())) {
+    m.FillRing(&m.dist_m, 0.0f);
+    m.FillRing(&m.field, 1.0f);
+  }
+  m.last_changed = m.changed_obstacles.size();
+  return Status::Ok();
+}
+
+std::size_t DistanceMap::LastUpdateChangedCells() const { return impl_->last_changed; }
+
+double DistanceMap::ObstacleDistance(int x, int y) const {
+  const Impl& m = *impl_;
+  if (!m.built) return 0.0;
+  if (!InBounds(x, y)) {
+    if (m.wall) return 0.0;
+    x = std::clamp(x, 0, m.w - 1);
+    y = std::clamp(y, 0, m.h - 1);
+  }
+  const std::int32_t sq = m.obstacles.sqdist(m.Pad(x, y));
+  return sq == kInfSq ? std::numeric_limits<double>::infinity() : std::sqrt(static_cast<double>(sq)) * m.res;
+}
+
+CellIndex DistanceMap::NearestObstacle(int x, int y) const {
+  const Impl& m = *impl_;
+  if (!m.built || !InBounds(x, y)) return CellIndex{-1, -1};
+  const Label l = m.obstacles.label(m.Pad(x, y));
+  if (l.x == kNoLabel) return CellIndex{-1, -1};
+  return CellIndex{l.x, l.y};
+}
+
+bool DistanceMap::IsVoronoi(int x, int y) const {
+  const Impl& m = *impl_;
+  return m.built && InBounds(x, y) && m.voronoi.IsSite(m.Pad(x, y));
+}
+
+double DistanceMap::VoronoiDistance(int x, int y) const {
+  const Impl& m = *impl_;
+  if (!m.built) return std::numeric_limits<double>::infinity();
+  x = std::clamp(x, 0, m.w - 1);
+  y = std::clamp(y, 0, m.h - 1);
+  const std::int32_t sq = m.voronoi.sqdist(m.Pad(x, y));
+  return sq == kInfSq ? std::numeric_limits<double>::infinity() : std::sqrt(static_cast<double>(sq)) * m.res;
+}
+
+double DistanceMap::FieldValue(int x, int y) const {
+  const Impl& m = *impl_;
+  if (!m.built) return 1.0;
+  x = std::clamp(x, -1, m.w);
+  y = std::clamp(y, -1, m.h);
+  return m.field[m.Pad(x, y)];
+}
+
+const Field2D& DistanceMap::DistanceField() const { return impl_->distance_view; }
+const Field2D& DistanceMap::VoronoiField() const { return impl_->voronoi_view; }
+
+CellIndex DistanceMap::WorldToCell(double x_m, double y_m) const {
+  const Eigen::Vector2d g = origin_.InverseTransform(Eigen::Vector2d(x_m, y_m)) / resolution_;
+  // Clamped before the cast so that huge or non-finite input stays defined (NaN -> -1).
+  const double lim = static_cast<double>(kMaxSide) + 2.0;
+  return {static_cast<int>(std::floor(ClampCoord(g.x(), -1.0, lim))),
+          static_cast<int>(std::floor(ClampCoord(g.y(), -1.0, lim)))};
+}
+
+Eigen::Vector2d DistanceMap::CellCenter(int x, int y) const {
+  return origin_.Transform(Eigen::Vector2d((x + 0.5) * resolution_, (y + 0.5) * resolution_));
+}
+
+}  // namespace rteb

@@ -1,0 +1,113 @@
+#pragma once
+
+// Private to rteb::voronoi: an exact Euclidean distance transform with nearest-site labels on a
+// padded grid, plus incremental updates by a raise/lower wavefront (Lau, Sprunk and Burgard,
+// IROS 2010). Used twice by DistanceMap: once with the obstacles as sites (d_obs), once with the
+// Voronoi cells as sites (d_vor).
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace rteb {
+namespace voronoi_internal {
+
+/// Coordinates of a site cell in unpadded grid coordinates (-1 and width/height are the ring).
+struct Label {
+  std::int16_t x;
+  std::int16_t y;
+};
+
+inline constexpr std::int16_t kNoLabel = std::numeric_limits<std::int16_t>::min();
+inline constexpr std::int32_t kInfSq = std::numeric_limits<std::int32_t>::max();
+
+/// Per-cell flag bits.
+enum : std::uint8_t {
+  kSite = 1,     // the cell is a site (obstacle / Voronoi cell)
+  kRing = 2,     // the cell belongs to the padding ring around the grid
+  kRaise = 4,    // pending raise in the wavefront
+  kChanged = 8,  // already recorded in the changed list of the current propagation
+};
+
+/// Squared distances (cells^2) and nearest-site labels of every cell of a width x height grid,
+/// stored with a one-cell ring: padded index p = (y + 1) * stride + (x + 1), stride = width + 2.
+/// Ring cells are never updated; when `ring_sites` they are permanent sites (an outer wall).
+class SiteDistanceTransform {
+ public:
+  /// Resizes to a width x height grid without sites. `max_sqdist`: cells farther than this from
+  /// every site get kInfSq and no label.
+  void Reset(int width, int height, bool ring_sites, std::int64_t max_sqdist);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int stride() const { return stride_; }
+  std::size_t Pad(int x, int y) const {
+    return static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(x + 1);
+  }
+
+  /// Sets the site flag of an inner cell without propagating (before FullBuild).
+  void SetSiteFlag(std::size_t p, bool site) {
+    flags_[p] = static_cast<std::uint8_t>(site ? (flags_[p] | kSite) : (flags_[p] & ~kSite));
+  }
+  bool IsSite(std::size_t p) const { return (flags_[p] & kSite) != 0; }
+
+  /// Exact transform from the current site flags (Meijster et al. 2000, with labels).
+  void FullBuild();
+
+  /// Makes an inner cell a site / removes it; effective after Propagate(). No-op when unchanged.
+  void AddSite(int x, int y);
+  void RemoveSite(int x, int y);
+  /// Runs the wavefront. Appends to `changed` the padded index of every cell whose squared
+  /// distance or label changed (each once); the caller must call ClearChangedFlags(*changed)
+  /// after consuming it.
+  void Propagate(std::vector<std::uint32_t>* changed);
+  void ClearChangedFlags(const std::vector<std::uint32_t>& changed) {
+    for (std::uint32_t p : changed) flags_[p] = static_cast<std::uint8_t>(flags_[p] & ~kChanged);
+  }
+
+  std::int32_t sqdist(std::size_t p) const { return sqdist_[p]; }
+  Label label(std::size_t p) const { return label_[p]; }
+  const std::int32_t* sqdist_data() const { return sqdist_.data(); }
+  const Label* label_data() const { return label_.data(); }
+  const std::uint8_t* flags_data() const { return flags_.data(); }
+
+ private:
+  struct Entry {
+    std::int32_t key;
+    std::uint32_t p;
+  };
+  void Push(std::int32_t key, std::uint32_t p);
+  Entry Pop();
+  void MarkChanged(std::uint32_t p, std::vector<std::uint32_t>* changed) {
+    if ((flags_[p] & kChanged) == 0) {
+      flags_[p] = static_cast<std::uint8_t>(flags_[p] | kChanged);
+      changed->push_back(p);
+    }
+  }
+  bool LabelIsSite(Label l) const {
+    return l.x != kNoLabel && (flags_[Pad(l.x, l.y)] & kSite) != 0;
+  }
+  void Raise(std::uint32_t p, std::vector<std::uint32_t>* changed);
+  void Lower(std::uint32_t p, std::vector<std::uint32_t>* changed);
+
+  int width_ = 0;
+  int height_ = 0;
+  int stride_ = 2;
+  bool ring_sites_ = false;
+  std::int64_t max_sqdist_ = kInfSq;
+  std::vector<std::int32_t> sqdist_;
+  std::vector<Label> label_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<Entry> heap_;                  // binary min-heap on key
+  std::vector<std::uint32_t> pending_;       // cells touched by AddSite/RemoveSite
+  // Scratch for FullBuild.
+  std::vector<std::int32_t> column_site_row_;  // per inner cell: row of the nearest site in its column
+  std::vector<std::int32_t> env_site_;
+  std::vector<std::int32_t> env_start_;
+  std::vector<std::int64_t> env_g2_;
+  int offsets_[8] = {};
+};
+
+}  // namespace voronoi_internal
+}  // namespace rteb
