@@ -16,6 +16,12 @@ constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
 
 inline std::int64_t Sq(std::int64_t v) { return v * v; }
 
+// Ties between equally near sites go to the smallest (x, then y), in the full transform (by the
+// order of its sweeps) and in the wavefront alike, so that both give the same labels.
+inline bool Better(std::int64_t d, Label l, std::int32_t cur_d, Label cur_l) {
+  return d < cur_d || (d == cur_d && (l.x < cur_l.x || (l.x == cur_l.x && l.y < cur_l.y)));
+}
+
 }  // namespace
 
 void SiteDistanceTransform::Reset(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
@@ -199,7 +205,7 @@ void SiteDistanceTransform::Raise(std::uint32_t p, std::vector<std::uint32_t>* c
     if (fn & kRing) {
       // A wall cell: it is its own nearest site; offer it to p directly.
       const std::int64_t d = Sq(px - ln.x) + Sq(py - ln.y);
-      if (d < sqdist_[p] && d <= max_sqdist_) {
+      if (Better(d, ln, sqdist_[p], label_[p]) && d <= max_sqdist_) {
         sqdist_[p] = static_cast<std::int32_t>(d);
         label_[p] = ln;
         Push(sqdist_[p], p);
@@ -225,7 +231,7 @@ void SiteDistanceTransform::Lower(std::uint32_t p, std::vector<std::uint32_t>* c
     const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(p) + offsets_[k]);
     if (flags_[n] & (kRing | kRaise)) continue;
     const std::int64_t d = Sq(px + kDx[k] - o.x) + Sq(py + kDy[k] - o.y);
-    if (d < sqdist_[n] && d <= max_sqdist_) {
+    if (Better(d, o, sqdist_[n], label_[n]) && d <= max_sqdist_) {
       sqdist_[n] = static_cast<std::int32_t>(d);
       label_[n] = o;
       Push(sqdist_[n], n);

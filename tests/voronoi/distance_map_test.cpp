@@ -66,8 +66,15 @@ int CountMismatches(const OccupancyGrid& g, const DistanceMap::Options& o) {
       const CellIndex n = map.NearestObstacle(x, y);
       if (std::isinf(want)) {
         if (n.x != -1 || n.y != -1) ++bad;
-      } else if (std::abs(std::hypot(double(x - n.x), double(y - n.y)) * g.resolution() - got) > 1e-9) {
-        ++bad;  // the label must be at the reported distance
+      } else {
+        // The label is the smallest (x, then y) of the nearest obstacles (the documented tie rule).
+        const long want_sq = std::lround(std::pow(BruteDistanceCells(sites, x, y), 2));
+        CellIndex first{std::numeric_limits<int>::max(), 0};
+        for (const Site& s : sites) {
+          const long dx = x - s.x, dy = y - s.y;
+          if (dx * dx + dy * dy == want_sq && (s.x < first.x || (s.x == first.x && s.y < first.y))) first = {s.x, s.y};
+        }
+        if (n != first) ++bad;
       }
     }
   return bad;

@@ -198,7 +198,8 @@ class RTEB_VORONOI_EXPORT DistanceMap {
   /// Distance from the cell's centre to the nearest obstacle cell's centre, metres; 0 on an
   /// obstacle; +infinity when there is no obstacle (within max_distance_m).
   double ObstacleDistance(int x, int y) const;
-  /// The nearest obstacle cell (ties broken arbitrarily). With OutsideMapPolicy::kWall it may be
+  /// The nearest obstacle cell; of several equally near, the one with the smallest x, then the
+  /// smallest y (the full rebuild and the incremental update follow the same rule). With OutsideMapPolicy::kWall it may be
   /// a wall cell just outside the grid (x = -1 or width(), or y = -1 or height()). {-1, -1}
   /// when there is none (within max_distance_m) or (x, y) is out of range.
   CellIndex NearestObstacle(int x, int y) const;
