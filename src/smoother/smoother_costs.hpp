@@ -1,0 +1,217 @@
+#pragma once
+
+// Private to rteb::smoother (and its tests): the smoother's Ceres residuals, with analytic
+// Jacobians. Each residual r is scaled so that 0.5 * r^2 is exactly the weighted term of
+// J = lambda_obs J_obs + lambda_cur J_cur + lambda_path J_path (up to the obstacle term's
+// constant, see ObstacleCost). Every parameter block is one point (x, y) in metres.
+
+#include <algorithm>
+#include <cmath>
+
+#include <ceres/sized_cost_function.h>
+#include <Eigen/Core>
+
+#include "rteb/core/angle.hpp"
+#include "rteb/core/field2d.hpp"
+
+namespace rteb {
+namespace smoother_internal {
+
+// Vectors shorter than this (metres) have no defined direction; terms that need one vanish.
+inline constexpr double kMinSegmentLength = 1e-9;
+
+// Signed turning angle from u to v, in (-pi, pi].
+inline double TurnAngle(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
+}
+
+// d atan2(u_y, u_x) / d u.
+inline Eigen::Vector2d AngleGradient(const Eigen::Vector2d& u) {
+  return Eigen::Vector2d(-u.y(), u.x()) / u.squaredNorm();
+}
+
+// The discrete curvature at p1 of the polyline p0, p1, p2: |turn angle| over the mean of the
+// two segment lengths, 1/m (0 for a degenerate segment).
+inline double PointCurvature(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2) {
+  const Eigen::Vector2d u = p1 - p0, v = p2 - p1;
+  const double lu = u.norm(), lv = v.norm();
+  if (lu < kMinSegmentLength || lv < kMinSegmentLength) return 0.0;
+  return std::abs(TurnAngle(u, v)) / (0.5 * (lu + lv));
+}
+
+// The curvature implied at a fixed end pose by its first (or last) chord: a circular arc of
+// curvature kappa leaves its tangent at kappa * chord / 2, so kappa = 2 |delta| / chord, with
+// delta the angle between the end's motion heading and the chord `chord_in_motion_direction`
+// (pointing along the motion). 1/m; 0 for a degenerate chord.
+inline double EndCurvature(double motion_heading_rad, const Eigen::Vector2d& chord_in_motion_direction) {
+  const double l = chord_in_motion_direction.norm();
+  if (l < kMinSegmentLength) return 0.0;
+  const double delta =
+      AngleDiff(std::atan2(chord_in_motion_direction.y(), chord_in_motion_direction.x()), motion_heading_rad);
+  return 2.0 * std::abs(delta) / l;
+}
+
+// J_obs for one point, in one of two forms (Smoother::Options::obstacle_term):
+// - squared: r = sqrt(2 w) F_v, so 0.5 r^2 = w F_v^2. Gauss–Newton steps land on the Voronoi
+//   edge, where F_v has a V-shaped minimum.
+// - linear (the paper's sum of F_v): r = sqrt(2 w (F_v + eps)), so 0.5 r^2 = w F_v + w eps. The
+//   constant does not change the minimiser, the gradient r dr/dp = w grad F_v is exactly the
+//   paper's, and eps > 0 keeps dr/dp = w grad F_v / r bounded where F_v = 0.
+class ObstacleCost final : public ceres::SizedCostFunction<1, 2> {
+ public:
+  ObstacleCost(const Field2D& field, double weight, bool squared, double epsilon)
+      : field_(field), weight_(weight), squared_(squared), epsilon_(epsilon) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* p = parameters[0];
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    Eigen::Vector2d g;
+    const double raw = field_.Evaluate(p[0], p[1], want_jacobian ? &g : nullptr);
+    if (!std::isfinite(raw)) return false;
+    // F_v is >= 0 by contract; a negative value (a field's rounding) is clamped, with no slope.
+    const bool clamped = raw < 0.0;
+    const double f = clamped ? 0.0 : raw;
+    if (clamped) g.setZero();
+    if (squared_) {
+      const double scale = std::sqrt(2.0 * weight_);
+      residuals[0] = scale * f;
+      if (want_jacobian) {
+        jacobians[0][0] = scale * g.x();
+        jacobians[0][1] = scale * g.y();
+      }
+      return true;
+    }
+    const double r = std::sqrt(2.0 * weight_ * (f + epsilon_));
+    residuals[0] = r;
+    if (want_jacobian) {
+      jacobians[0][0] = r > 0.0 ? weight_ * g.x() / r : 0.0;
+      jacobians[0][1] = r > 0.0 ? weight_ * g.y() / r : 0.0;
+    }
+    return true;
+  }
+
+ private:
+  const Field2D& field_;
+  double weight_;
+  bool squared_;
+  double epsilon_;
+};
+
+// J_cur at an interior point p1 of a segment: r = sqrt(2 w) max(0, kappa - kappa_max), with
+// kappa = |dtheta| / ((|u| + |v|) / 2), u = p1 - p0, v = p2 - p1 (the hinge reading of the
+// paper's curvature term, DESIGN.md section 5).
+class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
+ public:
+  CurvatureCost(double weight, double max_curvature) : scale_(std::sqrt(2.0 * weight)), kappa_max_(max_curvature) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Eigen::Vector2d p0(parameters[0][0], parameters[0][1]);
+    const Eigen::Vector2d p1(parameters[1][0], parameters[1][1]);
+    const Eigen::Vector2d p2(parameters[2][0], parameters[2][1]);
+    const Eigen::Vector2d u = p1 - p0, v = p2 - p1;
+    const double lu = u.norm(), lv = v.norm();
+    double excess = 0.0;
+    double dtheta = 0.0, len = 0.0;
+    if (lu >= kMinSegmentLength && lv >= kMinSegmentLength) {
+      dtheta = TurnAngle(u, v);
+      len = 0.5 * (lu + lv);
+      excess = std::abs(dtheta) / len - kappa_max_;
+    }
+    residuals[0] = excess > 0.0 ? scale_ * excess : 0.0;
+    if (jacobians == nullptr) return true;
+    Eigen::Vector2d dku = Eigen::Vector2d::Zero(), dkv = Eigen::Vector2d::Zero();
+    if (excess > 0.0) {
+      const double sign = dtheta >= 0.0 ? 1.0 : -1.0;
+      // dtheta = phi(v) - phi(u); len = (|u| + |v|) / 2.
+      dku = scale_ * (-sign * AngleGradient(u) / len - std::abs(dtheta) / (len * len) * (0.5 * u / lu));
+      dkv = scale_ * (sign * AngleGradient(v) / len - std::abs(dtheta) / (len * len) * (0.5 * v / lv));
+    }
+    const Eigen::Vector2d d0 = -dku, d1 = dku - dkv, d2 = dkv;
+    const Eigen::Vector2d* d[3] = {&d0, &d1, &d2};
+    for (int k = 0; k < 3; ++k) {
+      if (jacobians[k] != nullptr) {
+        jacobians[k][0] = d[k]->x();
+        jacobians[k][1] = d[k]->y();
+      }
+    }
+    return true;
+  }
+
+ private:
+  double scale_;
+  double kappa_max_;
+};
+
+// J_cur at a fixed end of a segment (start, goal or cusp), whose heading is held: the chord to
+// the free neighbour p must leave the end pose's motion heading by no more than an arc of
+// curvature kappa_max would, r = sqrt(2 w) max(0, 2 |delta| / |chord| - kappa_max).
+// `at_segment_start` says whether the fixed point q comes before p (chord p - q) or after it
+// (chord q - p) along the motion.
+class EndHeadingCost final : public ceres::SizedCostFunction<1, 2> {
+ public:
+  EndHeadingCost(const Eigen::Vector2d& fixed_point, double motion_heading_rad, bool at_segment_start,
+                 double weight, double max_curvature)
+      : q_(fixed_point),
+        psi_(motion_heading_rad),
+        at_start_(at_segment_start),
+        scale_(std::sqrt(2.0 * weight)),
+        kappa_max_(max_curvature) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Eigen::Vector2d p(parameters[0][0], parameters[0][1]);
+    const Eigen::Vector2d u = at_start_ ? Eigen::Vector2d(p - q_) : Eigen::Vector2d(q_ - p);
+    const double l = u.norm();
+    double excess = 0.0, delta = 0.0;
+    if (l >= kMinSegmentLength) {
+      delta = AngleDiff(std::atan2(u.y(), u.x()), psi_);
+      excess = 2.0 * std::abs(delta) / l - kappa_max_;
+    }
+    residuals[0] = excess > 0.0 ? scale_ * excess : 0.0;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      Eigen::Vector2d du = Eigen::Vector2d::Zero();
+      if (excess > 0.0) {
+        const double sign = delta >= 0.0 ? 1.0 : -1.0;
+        du = scale_ * (2.0 * sign * AngleGradient(u) / l - 2.0 * std::abs(delta) / (l * l) * (u / l));
+      }
+      const Eigen::Vector2d dp = at_start_ ? du : Eigen::Vector2d(-du);
+      jacobians[0][0] = dp.x();
+      jacobians[0][1] = dp.y();
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d q_;
+  double psi_;
+  bool at_start_;
+  double scale_;
+  double kappa_max_;
+};
+
+// J_path at an interior point p1: r = sqrt(2 w) (p0 - 2 p1 + p2), whose squared norm is
+// ||Delta_{p+1} - Delta_p||^2 with Delta_p = p_p - p_{p+1}.
+class PathCost final : public ceres::SizedCostFunction<2, 2, 2, 2> {
+ public:
+  explicit PathCost(double weight) : scale_(std::sqrt(2.0 * weight)) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int i = 0; i < 2; ++i)
+      residuals[i] = scale_ * (parameters[0][i] - 2.0 * parameters[1][i] + parameters[2][i]);
+    if (jacobians == nullptr) return true;
+    const double coeff[3] = {scale_, -2.0 * scale_, scale_};
+    for (int k = 0; k < 3; ++k) {
+      if (jacobians[k] == nullptr) continue;
+      jacobians[k][0] = coeff[k];  // d r_x / d x
+      jacobians[k][1] = 0.0;       // d r_x / d y
+      jacobians[k][2] = 0.0;       // d r_y / d x
+      jacobians[k][3] = coeff[k];  // d r_y / d y
+    }
+    return true;
+  }
+
+ private:
+  double scale_;
+};
+
+}  // namespace smoother_internal
+}  // namespace rteb

@@ -1,0 +1,180 @@
+// The smoother's Ceres residuals: analytic Jacobians against numeric differentiation, and
+// 0.5 * sum r^2 against Smoother::Cost.
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <ceres/gradient_checker.h>
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include "analytic_worlds.hpp"
+#include "rteb/smoother/smoother.hpp"
+#include "smoother_costs.hpp"
+
+namespace rteb {
+namespace {
+
+namespace si = smoother_internal;
+using smoother_testing::CorridorWorld;
+
+// Probes `cost` at `params` and expects the analytic and numeric Jacobians to agree.
+void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::vector<double*> params) {
+  // The checker differentiates with Ridders' method; its default first step (1% of the
+  // parameter, i.e. several centimetres here) would straddle the fields' kinks.
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-4;
+  ceres::GradientChecker checker(&cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params.data(), 1e-5, &results)) << results.error_log;
+}
+
+TEST(SmootherCosts, ObstacleJacobianMatchesNumericInBothForms) {
+  CorridorWorld world;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(1.0, 19.0), uy(1.05, 4.95);
+  for (bool squared : {true, false}) {
+    const si::ObstacleCost cost(world.voronoi, 0.5, squared, 1e-3);
+    for (int k = 0; k < 50; ++k) {
+      double p[2] = {ux(rng), uy(rng)};
+      if (std::abs(p[1] - 3.0) < 0.05 || std::abs(p[1] - 3.0) > 1.9) continue;  // the field's kinks
+      ExpectJacobiansMatch(cost, {p});
+    }
+  }
+}
+
+TEST(SmootherCosts, ObstacleHalfSquareIsTheWeightedTerm) {
+  CorridorWorld world;
+  double p[2] = {4.0, 2.2};
+  const double* params[] = {p};
+  const double f = world.voronoi(4.0, 2.2);
+  ASSERT_GT(f, 0.05);
+  double r = 0.0;
+  ASSERT_TRUE(si::ObstacleCost(world.voronoi, 0.5, false, 1e-3).Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, 0.5 * (f + 1e-3), 1e-12);
+  ASSERT_TRUE(si::ObstacleCost(world.voronoi, 0.5, true, 1e-3).Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, 0.5 * f * f, 1e-12);
+}
+
+TEST(SmootherCosts, CurvatureJacobianMatchesNumericWhenActiveAndInactive) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const si::CurvatureCost cost(0.3, 0.6);
+  int active = 0, inactive = 0;
+  for (int k = 0; k < 200; ++k) {
+    double p0[2] = {0.0 + 0.1 * u(rng), 0.0 + 0.1 * u(rng)};
+    double p1[2] = {0.5 + 0.1 * u(rng), 0.0 + 0.1 * u(rng)};
+    double p2[2] = {1.0 + 0.3 * u(rng), 0.5 * u(rng)};
+    const double kappa = si::PointCurvature({p0[0], p0[1]}, {p1[0], p1[1]}, {p2[0], p2[1]});
+    if (std::abs(kappa - 0.6) < 0.05) continue;  // the hinge's kink
+    (kappa > 0.6 ? active : inactive)++;
+    ExpectJacobiansMatch(cost, {p0, p1, p2});
+  }
+  EXPECT_GT(active, 20);
+  EXPECT_GT(inactive, 10);
+}
+
+TEST(SmootherCosts, CurvatureResidualIsScaledHinge) {
+  const si::CurvatureCost cost(0.3, 0.6);
+  // A 90-degree turn over two 1 m segments: kappa = (pi/2) / 1.
+  double p0[2] = {0.0, 0.0}, p1[2] = {1.0, 0.0}, p2[2] = {1.0, 1.0};
+  const double* params[] = {p0, p1, p2};
+  double r = 0.0;
+  ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, 0.3 * std::pow(kPi / 2.0 - 0.6, 2), 1e-12);
+  double straight[2] = {2.0, 0.0};
+  const double* params2[] = {p0, p1, straight};
+  ASSERT_TRUE(cost.Evaluate(params2, &r, nullptr));
+  EXPECT_EQ(r, 0.0);
+}
+
+TEST(SmootherCosts, EndHeadingJacobianMatchesNumericAtBothEnds) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int active = 0;
+  for (bool at_start : {true, false}) {
+    const si::EndHeadingCost cost(Eigen::Vector2d(1.0, 2.0), 0.4, at_start, 0.3, 0.6);
+    for (int k = 0; k < 100; ++k) {
+      double p[2] = {1.0 + (at_start ? 0.6 : -0.6) + 0.4 * u(rng), 2.0 + 0.6 * u(rng)};
+      const Eigen::Vector2d chord = at_start ? Eigen::Vector2d(p[0] - 1.0, p[1] - 2.0)
+                                             : Eigen::Vector2d(1.0 - p[0], 2.0 - p[1]);
+      const double kappa = si::EndCurvature(0.4, chord);
+      if (std::abs(kappa - 0.6) < 0.05 || chord.norm() < 0.05) continue;
+      active += kappa > 0.6;
+      ExpectJacobiansMatch(cost, {p});
+    }
+  }
+  EXPECT_GT(active, 30);
+}
+
+TEST(SmootherCosts, EndCurvatureOfAnArcIsItsCurvature) {
+  // A chord of an arc of radius 2 leaves the tangent at half the arc angle.
+  const double radius = 2.0, angle = 0.5;
+  const Eigen::Vector2d chord(radius * std::sin(angle), radius * (1.0 - std::cos(angle)));
+  // (chord / arc = sin(a/2) / (a/2), 1 % short at a = 0.5 rad)
+  EXPECT_NEAR(si::EndCurvature(0.0, chord), 1.0 / radius, 0.02 / radius);
+}
+
+TEST(SmootherCosts, PathJacobianMatchesNumeric) {
+  const si::PathCost cost(0.2);
+  double p0[2] = {0.0, 0.1}, p1[2] = {0.4, -0.2}, p2[2] = {1.1, 0.3};
+  ExpectJacobiansMatch(cost, {p0, p1, p2});
+  const double* params[] = {p0, p1, p2};
+  double r[2];
+  ASSERT_TRUE(cost.Evaluate(params, r, nullptr));
+  const double dx = 0.0 - 0.8 + 1.1, dy = 0.1 + 0.4 + 0.3;
+  EXPECT_NEAR(0.5 * (r[0] * r[0] + r[1] * r[1]), 0.2 * (dx * dx + dy * dy), 1e-12);
+}
+
+TEST(SmootherCosts, SmootherCostEqualsHalfSumOfSquaredResiduals) {
+  CorridorWorld world;
+  const Path path = smoother_testing::PathThrough(smoother_testing::ZigZag(2.0, 8.0, 0.5, 3.0, 1.0, 4.0),
+                                                  Direction::kForward);
+  for (bool squared : {true, false}) {
+    Smoother::Options options;
+    options.obstacle_term = squared ? SmootherObstacleTerm::kSquaredField : SmootherObstacleTerm::kLinearField;
+    const Smoother smoother(options, AckermannModel::Hunter2(), Footprint::Hunter2());
+    const double kmax = smoother.max_curvature();
+    const double eps = options.obstacle_epsilon;
+    const std::size_t n = path.size();
+    std::vector<Eigen::Vector2d> p;
+    for (const auto& pp : path.poses) p.push_back(pp.pose.position());
+    double obstacle = 0.0, curvature = 0.0, smooth = 0.0;
+    const si::ObstacleCost oc(world.voronoi, 0.5, squared, eps);
+    const si::CurvatureCost cc(0.3, kmax);
+    const si::PathCost pc(0.2);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* a[] = {p[i].data()};
+      double r;
+      ASSERT_TRUE(oc.Evaluate(a, &r, nullptr));
+      obstacle += 0.5 * r * r - (squared ? 0.0 : 0.5 * eps);
+      if (i == 0 || i + 1 == n) continue;
+      const double* b[] = {p[i - 1].data(), p[i].data(), p[i + 1].data()};
+      ASSERT_TRUE(cc.Evaluate(b, &r, nullptr));
+      curvature += 0.5 * r * r;
+      double r2[2];
+      ASSERT_TRUE(pc.Evaluate(b, r2, nullptr));
+      smooth += 0.5 * (r2[0] * r2[0] + r2[1] * r2[1]);
+    }
+    const si::EndHeadingCost start(p[0], path.poses[0].pose.theta(), true, 0.3, kmax);
+    const si::EndHeadingCost goal(p[n - 1], path.poses[n - 1].pose.theta(), false, 0.3, kmax);
+    const double* s[] = {p[1].data()};
+    const double* g[] = {p[n - 2].data()};
+    double r;
+    ASSERT_TRUE(start.Evaluate(s, &r, nullptr));
+    curvature += 0.5 * r * r;
+    ASSERT_TRUE(goal.Evaluate(g, &r, nullptr));
+    curvature += 0.5 * r * r;
+
+    const SmootherCost cost = smoother.Cost(path, world.voronoi);
+    EXPECT_NEAR(cost.obstacle, obstacle, 1e-9);
+    EXPECT_NEAR(cost.curvature, curvature, 1e-9);
+    EXPECT_NEAR(cost.path, smooth, 1e-9);
+    EXPECT_GT(cost.curvature, 0.0);
+    EXPECT_GT(cost.obstacle, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace rteb
