@@ -1,3 +1,8 @@
-# Command-line programs: rteb_map_info (until the simulator lands, the demo's main program).
+# Command-line programs and the simulation library they share (not installed).
+add_library(rteb_sim_lib STATIC sim/worlds.cpp)
+target_include_directories(rteb_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
+target_link_libraries(rteb_sim_lib PUBLIC rteb::core)
+
+# rteb_map_info: what a map file holds, and whether the MRPB start/goal poses are free.
 add_executable(rteb_map_info rteb_map_info.cpp)
 target_link_libraries(rteb_map_info PRIVATE rteb::core)
