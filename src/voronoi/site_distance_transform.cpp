@@ -86,15 +86,114 @@ void SiteDistanceTransform::FullBuild() {
     }
   }
 
-  // Phase 2, per row: lower envelope of the parabolas (x - u)^2 + g(u)^2 (Meijster et al.).
+  // Phase 2, per row: d^2(x) = min_u (x - u)^2 + g(u)^2 over the columns u (with the wall columns
+  // -1 and w when the ring is a wall). Rows whose g values are small — the common case in
+  // cluttered maps — are solved by scanning outwards from each x until (x - u)^2 exceeds the
+  // best value found, which costs at most g(x) steps per cell; other rows by the lower envelope
+  // of the parabolas (Meijster, Roerdink and Hesselink 2000), linear per row. Both are exact and
+  // break ties towards the smaller column (the column pass already prefers the smaller row).
+  constexpr std::int64_t kBig = std::int64_t{1} << 40;
+  constexpr std::int32_t kBig32 = std::int32_t{1} << 30;  // > 32001^2: "no site" in int32
+  constexpr int kWin = 4;
   env_site_.resize(static_cast<std::size_t>(w) + 2);
   env_start_.resize(static_cast<std::size_t>(w) + 2);
   env_g2_.resize(static_cast<std::size_t>(w) + 2);
+  row_g2_.resize(static_cast<std::size_t>(w) + 2);
+  win_g2_.resize(static_cast<std::size_t>(w) + 2 + 2 * kWin);
+  win_best_.resize(static_cast<std::size_t>(w));
+  win_arg_.resize(static_cast<std::size_t>(w));
   std::int32_t* s = env_site_.data();
   std::int32_t* t = env_start_.data();
   std::int64_t* g2 = env_g2_.data();
+  std::int64_t* G = row_g2_.data();  // G[u + 1] = g(u)^2, u in [-1, w]
+  const std::int64_t scan_budget = 8 * static_cast<std::int64_t>(w) + 64;
   for (int y = 0; y < h; ++y) {
     const std::int32_t* row = col + static_cast<std::size_t>(y) * w;
+    std::int32_t* out_d = &sqdist_[Pad(0, y)];
+    Label* out_l = &label_[Pad(0, y)];
+    auto emit = [&](int x, std::int64_t d, std::int32_t u) {
+      if (d <= max_sqdist_) {
+        out_d[x] = static_cast<std::int32_t>(d);
+        const std::int32_t ly = (u < 0 || u >= w) ? y : row[u];
+        out_l[x] = Label{static_cast<std::int16_t>(u), static_cast<std::int16_t>(ly)};
+      } else {
+        out_d[x] = kInfSq;
+        out_l[x] = kNone;
+      }
+    };
+    G[0] = ring_sites_ ? 0 : kBig;
+    G[w + 1] = ring_sites_ ? 0 : kBig;
+    std::int64_t work = 0;
+    for (int x = 0; x < w; ++x) {
+      const std::int32_t r = row[x];
+      const std::int64_t g = r == kNoRow ? w : std::abs(r - y);
+      G[x + 1] = r == kNoRow ? kBig : g * g;
+      work += std::min<std::int64_t>(g, w);
+    }
+
+    if (work <= scan_budget) {
+      // Window pass: the best of the columns x - kWin .. x + kWin for every x at once, in
+      // increasing column order with a strict comparison (ties keep the smaller column). Plain
+      // int32 arrays so that the compiler vectorises it.
+      std::int32_t* G32 = win_g2_.data();  // G32[u + 1 + kWin] = min(g(u)^2, kBig32)
+      for (int u = -1 - kWin; u <= w + kWin; ++u) {
+        const bool inside = u >= -1 && u <= w;
+        G32[u + 1 + kWin] = inside ? static_cast<std::int32_t>(std::min<std::int64_t>(G[u + 1], kBig32)) : kBig32;
+      }
+      std::int32_t* best = win_best_.data();
+      std::int32_t* arg = win_arg_.data();
+      for (int x = 0; x < w; ++x) {
+        best[x] = kBig32 + kWin * kWin + 1;
+        arg[x] = x;
+      }
+      for (int k = -kWin; k <= kWin; ++k) {
+        const std::int32_t k2 = k * k;
+        const std::int32_t* gk = G32 + 1 + kWin + k;
+        for (int x = 0; x < w; ++x) {
+          const std::int32_t f = k2 + gk[x];
+          const bool lt = f < best[x];
+          best[x] = lt ? f : best[x];
+          arg[x] = lt ? x + k : arg[x];
+        }
+      }
+      constexpr std::int64_t kReach = static_cast<std::int64_t>(kWin + 1) * (kWin + 1);
+      for (int x = 0; x < w; ++x) {
+        std::int64_t b = best[x] >= kBig32 ? kBig : best[x];
+        std::int32_t bu = arg[x];
+        if (b >= kReach) {
+          // Columns farther than kWin may still win (or tie from the left): scan outwards.
+          for (std::int32_t k = kWin + 1;; ++k) {
+            const std::int64_t k2 = static_cast<std::int64_t>(k) * k;
+            if (k2 > b) break;
+            const std::int32_t ul = x - k;
+            const std::int32_t ur = x + k;
+            if (ul >= -1) {
+              const std::int64_t f = k2 + G[ul + 1];
+              if (f <= b) {  // a tie goes to the smaller column
+                b = f;
+                bu = ul;
+              }
+            }
+            if (ur <= w) {
+              const std::int64_t f = k2 + G[ur + 1];
+              if (f < b) {
+                b = f;
+                bu = ur;
+              }
+            }
+            if (ul < -1 && ur > w) break;
+          }
+        }
+        if (b >= kBig) {
+          out_d[x] = kInfSq;
+          out_l[x] = kNone;
+        } else {
+          emit(x, b, bu);
+        }
+      }
+      continue;
+    }
+
     int q = -1;
     auto add = [&](std::int32_t u, std::int64_t gu2) {
       while (q >= 0 && Sq(t[q] - s[q]) + g2[q] > Sq(t[q] - u) + gu2) --q;
@@ -109,7 +208,9 @@ void SiteDistanceTransform::FullBuild() {
       // exact integer in double, so the floor of the correctly rounded quotient is exact.
       const std::int64_t num = Sq(u) - Sq(s[q]) + gu2 - g2[q];
       const double sep = static_cast<double>(num) / (2.0 * static_cast<double>(u - s[q]));
-      const std::int64_t start = static_cast<std::int64_t>(std::floor(sep)) + 1;
+      std::int64_t fl = static_cast<std::int64_t>(sep);
+      if (static_cast<double>(fl) > sep) --fl;
+      const std::int64_t start = fl + 1;
       if (start < w) {
         ++q;
         s[q] = u;
@@ -117,15 +218,9 @@ void SiteDistanceTransform::FullBuild() {
         g2[q] = gu2;
       }
     };
-    if (ring_sites_) add(-1, 0);
-    for (int x = 0; x < w; ++x) {
-      const std::int32_t r = row[x];
-      if (r != kNoRow) add(x, Sq(r - y));
+    for (int u = -1; u <= w; ++u) {
+      if (G[u + 1] < kBig) add(u, G[u + 1]);
     }
-    if (ring_sites_) add(w, 0);
-
-    std::int32_t* out_d = &sqdist_[Pad(0, y)];
-    Label* out_l = &label_[Pad(0, y)];
     if (q < 0) {
       std::fill(out_d, out_d + w, kInfSq);
       std::fill(out_l, out_l + w, kNone);
@@ -133,15 +228,7 @@ void SiteDistanceTransform::FullBuild() {
     }
     for (int x = w - 1; x >= 0; --x) {
       const std::int32_t u = s[q];
-      const std::int64_t d = Sq(x - u) + g2[q];
-      if (d <= max_sqdist_) {
-        out_d[x] = static_cast<std::int32_t>(d);
-        const std::int32_t ly = (u < 0 || u >= w) ? y : row[u];
-        out_l[x] = Label{static_cast<std::int16_t>(u), static_cast<std::int16_t>(ly)};
-      } else {
-        out_d[x] = kInfSq;
-        out_l[x] = kNone;
-      }
+      emit(x, Sq(x - u) + g2[q], u);
       if (x == t[q]) --q;
     }
   }

@@ -106,6 +106,10 @@ class SiteDistanceTransform {
   std::vector<std::int32_t> env_site_;
   std::vector<std::int32_t> env_start_;
   std::vector<std::int64_t> env_g2_;
+  std::vector<std::int64_t> row_g2_;
+  std::vector<std::int32_t> win_g2_;
+  std::vector<std::int32_t> win_best_;
+  std::vector<std::int32_t> win_arg_;
   int offsets_[8] = {};
 };
 
