@@ -6,3 +6,4 @@ function(rteb_add_example name)
 endfunction()
 
 rteb_add_example(load_map rteb::core)
+rteb_add_example(voronoi_images rteb::voronoi)
