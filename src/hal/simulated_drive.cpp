@@ -94,19 +94,24 @@ void SimulatedAckermannDrive::StepLocked(double h) {
     command_.speed_mps = 0.0;  // watchdog: no command for too long
   }
   // Steering slews towards the command at the rate limit.
+  const double steering_before = steering_rad_;
   const double max_turn = m.max_steering_rate_radps * h;
   steering_rad_ += std::clamp(command_.steering_rad - steering_rad_, -max_turn, max_turn);
   // Speed: first-order lag (exact discretisation), bounded by the acceleration limit.
+  const double speed_before = speed_mps_;
   const double alpha =
       options_.speed_time_constant_s > 0.0 ? 1.0 - std::exp(-h / options_.speed_time_constant_s) : 1.0;
   const double max_dv = m.max_accel_mps2 * h;
   speed_mps_ += std::clamp(alpha * (command_.speed_mps - speed_mps_), -max_dv, max_dv);
 
-  // Process noise perturbs the motion, not the actuator state.
-  // White noise of density q (per sqrt(s)) has standard deviation q / sqrt(h) per step of h.
+  // The motion over the step uses the step's mean speed and steering (exact for the piecewise
+  // linear ramps of the rate and acceleration limits). Process noise perturbs the motion, not
+  // the actuator state: white noise of density q (per sqrt(s)) has standard deviation
+  // q / sqrt(h) over a step of h.
   const double root_h = std::sqrt(h);
-  const double v = speed_mps_ + Gaussian(options_.speed_process_noise_mps / root_h);
-  const double delta = std::clamp(steering_rad_ + Gaussian(options_.steering_process_noise_rad / root_h),
+  const double v = 0.5 * (speed_before + speed_mps_) + Gaussian(options_.speed_process_noise_mps / root_h);
+  const double delta = std::clamp(0.5 * (steering_before + steering_rad_) +
+                                      Gaussian(options_.steering_process_noise_rad / root_h),
                                   -0.49 * rteb::kPi, 0.49 * rteb::kPi);
 
   // Exact arc of constant speed and curvature over h.
