@@ -254,14 +254,11 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   for (std::size_t i = 0; i < n; ++i) problem.AddParameterBlock(v + 2 * i, 2);
   problem.SetParameterBlockConstant(v);
   problem.SetParameterBlockConstant(v + 2 * (n - 1));
+  const bool squared = o.obstacle_term == SmootherObstacleTerm::kSquaredField;
   for (std::size_t i = 1; i + 1 < n; ++i) {
-    if (o.obstacle_weight > 0.0)
-      problem.AddResidualBlock(new si::ObstacleCost(field, o.obstacle_weight, o.obstacle_term == SmootherObstacleTerm::kSquaredField, o.obstacle_epsilon), nullptr, v + 2 * i);
-    if (curvature_weight > 0.0)
-      problem.AddResidualBlock(new si::CurvatureCost(curvature_weight, kappa_max), nullptr, v + 2 * (i - 1), v + 2 * i,
-                               v + 2 * (i + 1));
-    if (o.path_weight > 0.0)
-      problem.AddResidualBlock(new si::PathCost(o.path_weight), nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
+    problem.AddResidualBlock(new si::PointCost(field, o.obstacle_weight, squared, o.obstacle_epsilon, curvature_weight,
+                                               kappa_max, o.path_weight),
+                             nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
   }
   if (curvature_weight > 0.0) {
     problem.AddResidualBlock(new si::EndHeadingCost(start.points.front(), MotionHeading(start.start_pose, start.direction),
@@ -435,9 +432,14 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
   sum.max_curvature_out = sum.max_curvature_in;
   if (!std::isfinite(sum.min_clearance_in_m) || !std::isfinite(sum.initial_cost.total()))
     return finish(SmootherStatus::kInvalidInput, "the clearance or Voronoi field is not finite along the path", path);
-  if (PathCollides(path, grid, footprint_, options_.collision_policy, step_m))
-    return finish(SmootherStatus::kInputCollides, "the input path collides with the grid (exact footprint check)",
-                  path);
+  // The input comes back unless the smoothed path passes every check; the input itself is
+  // checked only then (a smoothed path that passes does not need it).
+  auto return_input = [&](SmootherStatus status, const std::string& message) {
+    if (PathCollides(path, grid, footprint_, options_.collision_policy, step_m))
+      return finish(SmootherStatus::kInputCollides,
+                    "the input path collides with the grid (exact footprint check); " + message, path);
+    return finish(status, message, path);
+  };
 
   const std::vector<Segment> segments = SplitAtCusps(path);
   sum.num_segments = static_cast<int>(segments.size());
@@ -536,26 +538,36 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
     out.insert(out.end(), chosen.begin(), chosen.end());
   }
 
-  if (solver_failed) return finish(SmootherStatus::kSolverFailed, "Ceres failed: " + solver_message, path);
+  if (solver_failed) return return_input(SmootherStatus::kSolverFailed, "Ceres failed: " + solver_message);
   sum.initial_cost = initial;
   if (!any_moved) {
-    return finish(SmootherStatus::kUnchanged,
-                  sum.solver_time_s >= options_.max_solver_time_s
-                      ? "the solver time budget ran out before any segment was smoothed"
-                      : "no point could move (no free points, or the guard rejected every move)",
-                  path);
+    return return_input(SmootherStatus::kUnchanged,
+                        sum.solver_time_s >= options_.max_solver_time_s
+                            ? "the solver time budget ran out before any segment was smoothed"
+                            : "no point could move (no free points, or the guard rejected every move)");
   }
 
   Path result;
   result.poses = std::move(out);
   if (PathCollides(result, grid, footprint_, options_.collision_policy, step_m)) {
-    return finish(SmootherStatus::kSmoothedPathCollides,
-                  "the smoothed path collides with the grid (exact footprint check); returning the input", path);
+    return return_input(SmootherStatus::kSmoothedPathCollides,
+                        "the smoothed path collides with the grid (exact footprint check); returning the input");
   }
   sum.final_cost = Cost(result, voronoi_field);
   sum.min_clearance_out_m = MinClearance(result, clearance);
   sum.max_curvature_out = MaxInteriorCurvature(result);
   return finish(SmootherStatus::kSmoothed, "ok", std::move(result));
+}
+
+Path ResamplePath(const Path& path, double spacing_m) {
+  if (path.size() < 2 || !(std::isfinite(spacing_m) && spacing_m > 0.0)) return path;
+  Path out;
+  out.poses.push_back(path.poses.front());
+  for (const Segment& seg : SplitAtCusps(path)) {
+    const std::vector<PathPose> poses = SegmentPoses(ResampleSegment(path, seg, spacing_m));
+    out.poses.insert(out.poses.end(), poses.begin() + 1, poses.end());
+  }
+  return out;
 }
 
 std::vector<double> DiscreteCurvature(const Path& path) {

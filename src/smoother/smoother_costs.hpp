@@ -213,5 +213,47 @@ class PathCost final : public ceres::SizedCostFunction<2, 2, 2, 2> {
   double scale_;
 };
 
+// All the terms at one interior point p1 in one residual block (fewer blocks make each Ceres
+// iteration cheaper): residuals [obstacle at p1, curvature at p1, second difference x, y] over
+// the blocks (p0, p1, p2), each computed by the functors above.
+class PointCost final : public ceres::SizedCostFunction<4, 2, 2, 2> {
+ public:
+  PointCost(const Field2D& field, double obstacle_weight, bool squared_obstacle, double obstacle_epsilon,
+            double curvature_weight, double max_curvature, double path_weight)
+      : obstacle_(field, obstacle_weight, squared_obstacle, obstacle_epsilon),
+        curvature_(curvature_weight, max_curvature),
+        path_(path_weight) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    if (jacobians == nullptr) {
+      return obstacle_.Evaluate(parameters + 1, residuals, nullptr) &&
+             curvature_.Evaluate(parameters, residuals + 1, nullptr) &&
+             path_.Evaluate(parameters, residuals + 2, nullptr);
+    }
+    double jo[2], jc[3][2], jp[3][4];
+    double* jo_ptr[1] = {jo};
+    double* jc_ptr[3] = {jc[0], jc[1], jc[2]};
+    double* jp_ptr[3] = {jp[0], jp[1], jp[2]};
+    if (!obstacle_.Evaluate(parameters + 1, residuals, jo_ptr) || !curvature_.Evaluate(parameters, residuals + 1, jc_ptr) ||
+        !path_.Evaluate(parameters, residuals + 2, jp_ptr))
+      return false;
+    for (int k = 0; k < 3; ++k) {
+      double* j = jacobians[k];  // 4 x 2, row-major
+      if (j == nullptr) continue;
+      j[0] = k == 1 ? jo[0] : 0.0;
+      j[1] = k == 1 ? jo[1] : 0.0;
+      j[2] = jc[k][0];
+      j[3] = jc[k][1];
+      for (int e = 0; e < 4; ++e) j[4 + e] = jp[k][e];
+    }
+    return true;
+  }
+
+ private:
+  ObstacleCost obstacle_;
+  CurvatureCost curvature_;
+  PathCost path_;
+};
+
 }  // namespace smoother_internal
 }  // namespace rteb

@@ -127,6 +127,36 @@ TEST(SmootherCosts, PathJacobianMatchesNumeric) {
   EXPECT_NEAR(0.5 * (r[0] * r[0] + r[1] * r[1]), 0.2 * (dx * dx + dy * dy), 1e-12);
 }
 
+TEST(SmootherCosts, PointCostJacobianMatchesNumericAndStacksTheTerms) {
+  CorridorWorld world;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (bool squared : {true, false}) {
+    const si::PointCost cost(world.voronoi, 0.5, squared, 1e-3, 0.3, 0.6, 0.2);
+    const si::ObstacleCost oc(world.voronoi, 0.5, squared, 1e-3);
+    const si::CurvatureCost cc(0.3, 0.6);
+    const si::PathCost pc(0.2);
+    for (int k = 0; k < 40; ++k) {
+      double p0[2] = {5.0 + 0.1 * u(rng), 2.5 + 0.1 * u(rng)};
+      double p1[2] = {5.5 + 0.1 * u(rng), 2.6 + 0.1 * u(rng)};
+      double p2[2] = {6.0 + 0.3 * u(rng), 2.6 + 0.5 * u(rng)};
+      const double kappa = si::PointCurvature({p0[0], p0[1]}, {p1[0], p1[1]}, {p2[0], p2[1]});
+      if (std::abs(kappa - 0.6) < 0.05) continue;
+      ExpectJacobiansMatch(cost, {p0, p1, p2});
+      const double* params[] = {p0, p1, p2};
+      double r[4], ro, rc, rp[2];
+      ASSERT_TRUE(cost.Evaluate(params, r, nullptr));
+      ASSERT_TRUE(oc.Evaluate(params + 1, &ro, nullptr));
+      ASSERT_TRUE(cc.Evaluate(params, &rc, nullptr));
+      ASSERT_TRUE(pc.Evaluate(params, rp, nullptr));
+      EXPECT_EQ(r[0], ro);
+      EXPECT_EQ(r[1], rc);
+      EXPECT_EQ(r[2], rp[0]);
+      EXPECT_EQ(r[3], rp[1]);
+    }
+  }
+}
+
 TEST(SmootherCosts, SmootherCostEqualsHalfSumOfSquaredResiduals) {
   CorridorWorld world;
   const Path path = smoother_testing::PathThrough(smoother_testing::ZigZag(2.0, 8.0, 0.5, 3.0, 1.0, 4.0),

@@ -256,4 +256,12 @@ class RTEB_SMOOTHER_EXPORT Smoother {
 /// segments give 0.
 RTEB_SMOOTHER_EXPORT std::vector<double> DiscreteCurvature(const Path& path);
 
+/// `path` with every same-direction segment resampled to points about `spacing_m` apart (> 0),
+/// along cubic Hermite curves through the poses and their headings (the smoother's own
+/// resampling, Options::resample_spacing_m). The start, the goal and every cusp keep their
+/// poses and directions exactly; new interior poses take their segment's direction and the
+/// heading of the resampled polyline (bisector of the adjacent chords, turned by pi when
+/// reversing). A path with fewer than 2 poses, or a non-positive spacing, comes back unchanged.
+RTEB_SMOOTHER_EXPORT Path ResamplePath(const Path& path, double spacing_m);
+
 }  // namespace rteb
