@@ -1,3 +1,5 @@
 rteb_add_test(NAME rteb_hybrid_astar_tests
-  SOURCES reeds_shepp_test.cpp
+  SOURCES reeds_shepp_test.cpp motion_primitives_test.cpp collision_checker_test.cpp hybrid_astar_test.cpp
   DEPS rteb::hybrid_astar)
+# The shared scenario worlds live in tests/support/.
+target_include_directories(rteb_hybrid_astar_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,117 @@
+#include "rteb/hybrid_astar/collision_checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "rteb/voronoi/distance_map.hpp"
+
+namespace rteb {
+
+bool CircleFootprintChecker::Options::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& msg) {
+    if (why) *why = "CircleFootprintChecker::Options: " + msg;
+    return false;
+  };
+  if (num_circles < 0) return fail("num_circles must be >= 0 (0 = choose from max_circle_excess_m)");
+  if (num_circles > 64) return fail("num_circles must be <= 64");
+  if (!(std::isfinite(max_circle_excess_m) && max_circle_excess_m > 0.0))
+    return fail("max_circle_excess_m must be finite and > 0");
+  if (!(std::isfinite(safety_margin_m) && safety_margin_m >= 0.0))
+    return fail("safety_margin_m must be finite and >= 0");
+  return true;
+}
+
+CircleFootprintChecker::CircleFootprintChecker(const DistanceMap& map, const Footprint& footprint,
+                                               const Options& options)
+    : map_(&map) {
+  if (!map.built() || map.width() <= 0 || map.height() <= 0)
+    throw std::invalid_argument("CircleFootprintChecker: the distance map is not built");
+  bounds_.origin = map.origin();
+  bounds_.width_m = map.width() * map.resolution();
+  bounds_.height_m = map.height() * map.resolution();
+  bounds_.resolution_m = map.resolution();
+  error_m_ = std::sqrt(2.0) * map.resolution();
+  Init(footprint, options);
+}
+
+CircleFootprintChecker::CircleFootprintChecker(const Field2D& clearance, const MapBounds& bounds,
+                                               double clearance_error_m, const Footprint& footprint,
+                                               const Options& options)
+    : field_(&clearance), bounds_(bounds), error_m_(clearance_error_m) {
+  if (!(std::isfinite(clearance_error_m) && clearance_error_m >= 0.0))
+    throw std::invalid_argument("CircleFootprintChecker: clearance_error_m must be finite and >= 0");
+  if (!(bounds.origin.IsFinite() && std::isfinite(bounds.width_m) && std::isfinite(bounds.height_m) &&
+        bounds.width_m > 0.0 && bounds.height_m > 0.0 && std::isfinite(bounds.resolution_m) &&
+        bounds.resolution_m > 0.0))
+    throw std::invalid_argument(
+        "CircleFootprintChecker: bounds must be finite with width_m, height_m and resolution_m > 0");
+  Init(footprint, options);
+}
+
+void CircleFootprintChecker::Init(const Footprint& footprint, const Options& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  if (!footprint.IsValid(&why)) throw std::invalid_argument("CircleFootprintChecker: " + why);
+  footprint_ = footprint;
+  options_ = options;
+  bounds_cos_ = std::cos(bounds_.origin.theta());
+  bounds_sin_ = std::sin(bounds_.origin.theta());
+  const int n = options.num_circles > 0 ? options.num_circles : footprint.CirclesForExcess(options.max_circle_excess_m);
+  circles_ = footprint.CoveringCircles(n);
+  bounding_.center_m = {(footprint.front_m - footprint.rear_m) / 2.0, 0.0};
+  bounding_.radius_m = std::hypot(footprint.length() / 2.0, footprint.width_m / 2.0);
+  // The largest disc about the reference point that lies inside the body at every heading.
+  inscribed_radius_m_ = std::max(0.0, std::min({footprint.front_m, footprint.rear_m, footprint.width_m / 2.0}));
+}
+
+double CircleFootprintChecker::Clearance(double x_m, double y_m) const {
+  if (map_ != nullptr) return map_->ObstacleDistanceAt(x_m, y_m);
+  return field_->Evaluate(x_m, y_m, nullptr);
+}
+
+double CircleFootprintChecker::InsideMargin(double x_m, double y_m) const {
+  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+  const double lx = bounds_cos_ * dx + bounds_sin_ * dy, ly = -bounds_sin_ * dx + bounds_cos_ * dy;
+  return std::min(std::min(lx, bounds_.width_m - lx), std::min(ly, bounds_.height_m - ly));
+}
+
+double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_theta, double sin_theta) const {
+  const double slack = error_m_ + options_.safety_margin_m;
+  {
+    const double cx = x_m + cos_theta * bounding_.center_m.x();
+    const double cy = y_m + sin_theta * bounding_.center_m.x();
+    const double inside = InsideMargin(cx, cy);
+    if (inside >= bounding_.radius_m) {
+      const double free = std::min(Clearance(cx, cy) - slack, inside) - bounding_.radius_m;
+      if (free >= 0.0) return free;
+    }
+  }
+  double free = 1e300;
+  for (const Circle& c : circles_) {
+    const double cx = x_m + cos_theta * c.center_m.x() - sin_theta * c.center_m.y();
+    const double cy = y_m + sin_theta * c.center_m.x() + cos_theta * c.center_m.y();
+    const double inside = InsideMargin(cx, cy) - c.radius_m;
+    if (inside < 0.0) return inside;
+    const double d = std::min(Clearance(cx, cy) - slack - c.radius_m, inside);
+    if (d < 0.0) return d;
+    free = std::min(free, d);
+  }
+  return free;
+}
+
+double CircleFootprintChecker::SweepFactor(double curvature_per_m) const {
+  // A body point (px, py) moves with velocity (1 - kappa py, kappa px) per unit rear-axle speed;
+  // the speed is largest at a corner.
+  const double k = std::abs(curvature_per_m);
+  const double reach_x = std::max(std::abs(footprint_.front_m), std::abs(footprint_.rear_m));
+  return std::hypot(1.0 + k * footprint_.width_m / 2.0, k * reach_x);
+}
+
+bool CircleFootprintChecker::RegionBlocked(double x_m, double y_m, double radius_m) const {
+  if (inscribed_radius_m_ <= 0.0) return false;
+  if (InsideMargin(x_m, y_m) + radius_m < inscribed_radius_m_) return true;
+  return Clearance(x_m, y_m) + error_m_ + radius_m < inscribed_radius_m_;
+}
+
+}  // namespace rteb

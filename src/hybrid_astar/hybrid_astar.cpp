@@ -1,0 +1,541 @@
+#include "rteb/hybrid_astar/hybrid_astar.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "obstacle_heuristic.hpp"
+#include "rteb/core/angle.hpp"
+#include "rteb/hybrid_astar/arc.hpp"
+#include "rteb/hybrid_astar/reeds_shepp.hpp"
+#include "search_buffers.hpp"
+
+namespace rteb {
+
+using hybrid_astar_detail::BinTable;
+using hybrid_astar_detail::Node;
+using hybrid_astar_detail::ObstacleHeuristic;
+using hybrid_astar_detail::OpenList;
+
+const char* ToString(HybridAStarHeuristic heuristic) {
+  switch (heuristic) {
+    case HybridAStarHeuristic::kPaper: return "paper";
+    case HybridAStarHeuristic::kAdmissible: return "admissible";
+  }
+  return "invalid";
+}
+
+const char* ToString(HybridAStarStatus status) {
+  switch (status) {
+    case HybridAStarStatus::kFound: return "found";
+    case HybridAStarStatus::kStartInCollision: return "start in collision";
+    case HybridAStarStatus::kGoalInCollision: return "goal in collision";
+    case HybridAStarStatus::kStartOutsideMap: return "start outside the map";
+    case HybridAStarStatus::kGoalOutsideMap: return "goal outside the map";
+    case HybridAStarStatus::kNoPath: return "no path";
+    case HybridAStarStatus::kBudgetExhausted: return "budget exhausted";
+    case HybridAStarStatus::kCancelled: return "cancelled";
+    case HybridAStarStatus::kInvalidInput: return "invalid input";
+  }
+  return "invalid";
+}
+
+std::string HybridAStarResult::BriefReport() const {
+  std::ostringstream os;
+  os << "hybrid A*: " << ToString(status) << " (" << message << "); expansions " << statistics.expansions
+     << ", nodes " << statistics.nodes_generated << ", time " << statistics.planning_time_s * 1e3 << " ms";
+  if (IsSolutionUsable()) {
+    os << ", length " << statistics.path_length_m << " m, direction changes " << statistics.direction_changes
+       << (statistics.goal_by_analytic_shot ? ", ends with a Reeds-Shepp shot" : "");
+  }
+  return os.str();
+}
+
+bool HybridAStar::Options::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& msg) {
+    if (why) *why = "HybridAStar::Options: " + msg;
+    return false;
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!(positive(steering_resolution) && steering_resolution <= 1.0))
+    return fail("steering_resolution (r_s) must be in (0, 1]");
+  if (!(positive(arc_resolution) && arc_resolution <= 1.0)) return fail("arc_resolution (r_a) must be in (0, 1]");
+  if (!positive(max_arc_length_m)) return fail("max_arc_length_m (s_max) must be finite and > 0");
+  if (!positive(forward_weight)) return fail("forward_weight (lambda_f) must be finite and > 0");
+  if (!positive(backward_weight)) return fail("backward_weight (lambda_b) must be finite and > 0");
+  if (!nonnegative(steering_weight)) return fail("steering_weight (lambda_s) must be finite and >= 0");
+  if (!nonnegative(steering_change_weight)) return fail("steering_change_weight (lambda_sc) must be finite and >= 0");
+  if (!nonnegative(gear_switch_penalty)) return fail("gear_switch_penalty must be finite and >= 0");
+  if (heuristic != HybridAStarHeuristic::kPaper && heuristic != HybridAStarHeuristic::kAdmissible)
+    return fail("heuristic must be kPaper or kAdmissible");
+  if (!positive(heuristic_weight)) return fail("heuristic_weight (lambda_heu) must be finite and > 0");
+  if (!(std::isfinite(tie_breaking) && tie_breaking >= 1.0)) return fail("tie_breaking (eta) must be finite and >= 1");
+  if (!positive(xy_bin_m)) return fail("xy_bin_m must be finite and > 0");
+  if (heading_bins < 4 || heading_bins > 3600) return fail("heading_bins must be in [4, 3600]");
+  if (!positive(collision_step_m)) return fail("collision_step_m must be finite and > 0");
+  if (!positive(goal_position_tolerance_m)) return fail("goal_position_tolerance_m must be finite and > 0");
+  if (!positive(goal_heading_tolerance_rad)) return fail("goal_heading_tolerance_rad must be finite and > 0");
+  if (analytic_shot_interval < 0) return fail("analytic_shot_interval must be >= 0");
+  if (max_expansions <= 0) return fail("max_expansions must be > 0");
+  if (!positive(max_planning_time_s)) return fail("max_planning_time_s must be finite and > 0");
+  if (!positive(path_spacing_m)) return fail("path_spacing_m must be finite and > 0");
+  return true;
+}
+
+namespace {
+
+// A pose along a ray, relative to the ray's start: position and heading's cosine and sine.
+struct RaySample {
+  double s = 0.0;  // arc length from the start (magnitude), metres
+  double dx = 0.0, dy = 0.0, c = 1.0, sn = 0.0;
+};
+
+// All primitives with one steering and one direction share their path: they are prefixes of
+// the longest one, which is collision-checked once per expansion.
+struct Ray {
+  double steering = 0.0;
+  double curvature = 0.0;
+  int direction = 1;
+  double sweep = 1.0;
+  std::vector<int> primitives;   // ascending length
+  std::vector<int> end_sample;   // per primitive, the sample at its end
+  std::vector<RaySample> samples;
+};
+
+struct ShotSegment {
+  double curvature;
+  double length;
+};
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+struct HybridAStar::Impl {
+  AckermannModel model;
+  Options options;
+  std::vector<MotionPrimitive> primitives;
+  std::vector<double> primitive_base_cost;
+  std::vector<Ray> rays;
+  double rays_step = -1.0;
+  ReedsShepp rs;
+
+  // Buffers kept between calls.
+  std::vector<Node> nodes;
+  OpenList open;
+  BinTable bins;
+  ObstacleHeuristic obstacle;
+  std::vector<int> chain;
+
+  // Per-call state.
+  const CollisionChecker* checker = nullptr;
+  Pose2 goal;
+  double bin_m = 0.5;
+  double heading_bin_rad = 0.0;
+  long long checks = 0;
+
+  Impl(const AckermannModel& m, const Options& o) : model(m), options(o), rs(m.MinTurningRadius()) {
+    primitives = BuildMotionPrimitives(model, options.steering_resolution, options.arc_resolution,
+                                       options.max_arc_length_m, options.allow_reverse);
+    for (const MotionPrimitive& p : primitives) {
+      const double len = std::abs(p.arc_length_m);
+      const double w = p.arc_length_m > 0.0 ? options.forward_weight : options.backward_weight;
+      primitive_base_cost.push_back(w * len + options.steering_weight * std::abs(p.steering_rad) * len);
+    }
+    // Group the primitives into rays.
+    for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
+      const MotionPrimitive& p = primitives[static_cast<std::size_t>(i)];
+      const int dir = p.arc_length_m > 0.0 ? 1 : -1;
+      Ray* ray = nullptr;
+      for (Ray& r : rays)
+        if (r.direction == dir && r.steering == p.steering_rad) ray = &r;
+      if (!ray) {
+        rays.emplace_back();
+        ray = &rays.back();
+        ray->steering = p.steering_rad;
+        ray->curvature = p.curvature_per_m;
+        ray->direction = dir;
+      }
+      ray->primitives.push_back(i);
+    }
+    for (Ray& r : rays) {
+      std::sort(r.primitives.begin(), r.primitives.end(), [this](int a, int b) {
+        return std::abs(primitives[static_cast<std::size_t>(a)].arc_length_m) <
+               std::abs(primitives[static_cast<std::size_t>(b)].arc_length_m);
+      });
+    }
+  }
+
+  // Samples every ray so that no body point moves more than `step` between samples.
+  void PrepareRays(double step) {
+    bool same = step == rays_step;
+    for (const Ray& r : rays) same = same && checker->SweepFactor(r.curvature) == r.sweep;
+    if (same) return;
+    rays_step = step;
+    for (Ray& r : rays) {
+      r.sweep = checker->SweepFactor(r.curvature);
+      const double longest = std::abs(primitives[static_cast<std::size_t>(r.primitives.back())].arc_length_m);
+      const int n = std::max(1, static_cast<int>(std::ceil(longest * r.sweep / step - 1e-9)));
+      std::vector<double> s;
+      for (int k = 1; k <= n; ++k) s.push_back(longest * k / n);
+      for (int p : r.primitives) s.push_back(std::abs(primitives[static_cast<std::size_t>(p)].arc_length_m));
+      std::sort(s.begin(), s.end());
+      r.samples.clear();
+      for (double v : s) {
+        if (!r.samples.empty() && v - r.samples.back().s < 1e-9) continue;
+        const Pose2 q = PropagateArc(Pose2(), r.curvature, r.direction * v);
+        r.samples.push_back({v, q.x(), q.y(), std::cos(q.theta()), std::sin(q.theta())});
+      }
+      r.end_sample.clear();
+      for (int p : r.primitives) {
+        const double len = std::abs(primitives[static_cast<std::size_t>(p)].arc_length_m);
+        int idx = 0;
+        while (idx + 1 < static_cast<int>(r.samples.size()) && r.samples[static_cast<std::size_t>(idx)].s < len - 1e-9) ++idx;
+        r.end_sample.push_back(idx);
+      }
+    }
+  }
+
+  // Number of consecutive collision-free samples of `ray` from the node's pose, using the
+  // clearance to skip samples that cannot collide.
+  int TraceRay(const Ray& ray, double x, double y, double c, double s) {
+    const int n = static_cast<int>(ray.samples.size());
+    int i = 0;
+    while (i < n) {
+      const RaySample& q = ray.samples[static_cast<std::size_t>(i)];
+      const double d = checker->FreeDistance(x + c * q.dx - s * q.dy, y + s * q.dx + c * q.dy, c * q.c - s * q.sn,
+                                             s * q.c + c * q.sn);
+      ++checks;
+      if (d < 0.0) return i;
+      const double reach = q.s + d / ray.sweep;
+      ++i;
+      while (i < n && ray.samples[static_cast<std::size_t>(i)].s <= reach) ++i;
+    }
+    return n;
+  }
+
+  // True when the arc from `pose` is collision-free, sampled at `step` with clearance skipping.
+  bool TraceArc(const Pose2& pose, double curvature, double length, double step) {
+    const double mag = std::abs(length);
+    if (mag < 1e-12) return true;
+    const double sweep = checker->SweepFactor(curvature);
+    const int n = std::max(1, static_cast<int>(std::ceil(mag * sweep / step - 1e-9)));
+    int k = 1;
+    while (k <= n) {
+      const double s = mag * k / n;
+      const Pose2 q = PropagateArc(pose, curvature, length >= 0.0 ? s : -s);
+      const double d = checker->FreeDistance(q);
+      ++checks;
+      if (d < 0.0) return false;
+      const double reach = s + d / sweep;
+      ++k;
+      while (k <= n && mag * k / n <= reach) ++k;
+    }
+    return true;
+  }
+
+  std::uint64_t BinKey(double x, double y, double theta) const {
+    const auto ix = static_cast<std::int64_t>(std::floor(x / bin_m));
+    const auto iy = static_cast<std::int64_t>(std::floor(y / bin_m));
+    int it = static_cast<int>(std::floor((theta + kPi) / heading_bin_rad));
+    it %= options.heading_bins;
+    if (it < 0) it += options.heading_bins;
+    constexpr std::int64_t kOffset = std::int64_t{1} << 21;
+    const auto ux = static_cast<std::uint64_t>((ix + kOffset) & 0x3FFFFF);
+    const auto uy = static_cast<std::uint64_t>((iy + kOffset) & 0x3FFFFF);
+    return (ux << 42) | (uy << 20) | static_cast<std::uint64_t>(it);
+  }
+
+  double Heuristic(double x, double y, double theta) const {
+    if (options.heuristic == HybridAStarHeuristic::kPaper)
+      return options.heuristic_weight * options.tie_breaking * std::hypot(x - goal.x(), y - goal.y());
+    const double planar = obstacle.Lookup(x, y);
+    if (!std::isfinite(planar)) return planar;
+    const double lambda = std::min(options.forward_weight, options.backward_weight);
+    return options.tie_breaking * lambda * std::max(planar, rs.Distance(Pose2(x, y, theta), goal));
+  }
+
+  bool InGoalTolerance(const Node& n) const {
+    return std::hypot(n.x - goal.x(), n.y - goal.y()) <= options.goal_position_tolerance_m &&
+           std::abs(AngleDiff(n.theta, goal.theta())) <= options.goal_heading_tolerance_rad;
+  }
+
+  // Cost of a Reeds–Shepp shot under the paper's cost, following a node with steering phi_t.
+  double ShotCost(const ReedsSheppPath& path, double phi_t, int direction) const {
+    double cost = 0.0, steer = phi_t;
+    int dir = direction;
+    for (int i = 0; i < path.num_segments; ++i) {
+      const double len = path.segments[static_cast<std::size_t>(i)].length_m;
+      if (std::abs(len) < 1e-9) continue;
+      const double delta = model.SteeringOfCurvature(path.Curvature(i));
+      const int d = len > 0.0 ? 1 : -1;
+      cost += (d > 0 ? options.forward_weight : options.backward_weight) * std::abs(len) +
+              options.steering_weight * std::abs(delta) * std::abs(len) +
+              options.steering_change_weight * std::abs(delta - steer);
+      if (dir != 0 && d != dir) cost += options.gear_switch_penalty;
+      steer = delta;
+      dir = d;
+    }
+    return cost;
+  }
+
+  void AppendPrimitive(const Node& parent, const Node& child, Path* path) const {
+    const MotionPrimitive& p = primitives[static_cast<std::size_t>(child.primitive)];
+    const Direction dir = p.direction();
+    path->poses.back().direction = dir;
+    const Pose2 from(parent.x, parent.y, parent.theta);
+    const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(p.arc_length_m) / options.path_spacing_m - 1e-9)));
+    for (int k = 1; k < steps; ++k)
+      path->poses.push_back({PropagateArc(from, p.curvature_per_m, p.arc_length_m * k / steps), dir});
+    path->poses.push_back({Pose2(child.x, child.y, child.theta), dir});
+  }
+
+  void Finish(int last, const ReedsSheppPath* shot, const Pose2& start, HybridAStarResult* result) {
+    chain.clear();
+    for (int n = last; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
+    std::reverse(chain.begin(), chain.end());
+    Path& path = result->path;
+    path.poses.clear();
+    path.poses.push_back({start, Direction::kForward});
+    double length = 0.0;
+    for (std::size_t k = 1; k < chain.size(); ++k) {
+      const Node& child = nodes[static_cast<std::size_t>(chain[k])];
+      AppendPrimitive(nodes[static_cast<std::size_t>(chain[k - 1])], child, &path);
+      length += std::abs(primitives[static_cast<std::size_t>(child.primitive)].arc_length_m);
+    }
+    const Node& end = nodes[static_cast<std::size_t>(last)];
+    double cost = end.g;
+    if (shot) {
+      const Pose2 from(end.x, end.y, end.theta);
+      std::vector<PathPose> tail;
+      ReedsShepp::Sample(from, *shot, options.path_spacing_m, false, &tail);
+      for (int i = 0; i < shot->num_segments; ++i) {
+        const double len = shot->segments[static_cast<std::size_t>(i)].length_m;
+        if (std::abs(len) >= 1e-9) {
+          path.poses.back().direction = len > 0.0 ? Direction::kForward : Direction::kReverse;
+          break;
+        }
+      }
+      path.poses.insert(path.poses.end(), tail.begin(), tail.end());
+      length += shot->length_m;
+      cost += ShotCost(*shot, end.steering, end.direction);
+      result->statistics.goal_by_analytic_shot = true;
+    }
+    if (path.poses.size() >= 2) path.poses.back().direction = path.poses[path.poses.size() - 2].direction;
+    result->statistics.path_length_m = length;
+    result->statistics.path_cost = cost;
+    result->statistics.direction_changes = static_cast<int>(path.Cusps().size());
+    const Pose2& final_pose = path.poses.back().pose;
+    result->statistics.final_position_error_m = Distance(final_pose, goal);
+    result->statistics.final_heading_error_rad = std::abs(AngleDiff(final_pose.theta(), goal.theta()));
+    result->status = HybridAStarStatus::kFound;
+    std::ostringstream os;
+    os << "path of " << length << " m with " << result->statistics.direction_changes << " direction change(s)"
+       << (shot ? ", ending with a Reeds-Shepp shot" : ", ending within the goal tolerance");
+    result->message = os.str();
+  }
+};
+
+HybridAStar::HybridAStar(const AckermannModel& model) : HybridAStar(model, Options()) {}
+
+HybridAStar::HybridAStar(const AckermannModel& model, const Options& options) {
+  std::string why;
+  if (!model.IsValid(&why)) throw std::invalid_argument("HybridAStar: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  impl_ = std::make_unique<Impl>(model, options);
+}
+
+HybridAStar::~HybridAStar() = default;
+HybridAStar::HybridAStar(HybridAStar&&) noexcept = default;
+HybridAStar& HybridAStar::operator=(HybridAStar&&) noexcept = default;
+
+const HybridAStar::Options& HybridAStar::options() const { return impl_->options; }
+const AckermannModel& HybridAStar::model() const { return impl_->model; }
+const std::vector<MotionPrimitive>& HybridAStar::primitives() const { return impl_->primitives; }
+
+HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const CollisionChecker& checker,
+                                    const CancelPredicate& cancel) {
+  const auto t0 = Clock::now();
+  Impl& s = *impl_;
+  const Options& o = s.options;
+  HybridAStarResult result;
+  auto elapsed = [&t0]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto fail = [&](HybridAStarStatus status, const std::string& message) {
+    result.status = status;
+    result.message = message;
+    result.statistics.planning_time_s = elapsed();
+    result.statistics.collision_checks = s.checks;
+    return result;
+  };
+
+  if (!start.IsFinite()) return fail(HybridAStarStatus::kInvalidInput, "the start pose is not finite");
+  if (!goal.IsFinite()) return fail(HybridAStarStatus::kInvalidInput, "the goal pose is not finite");
+  const MapBounds bounds = checker.Bounds();
+  if (!(bounds.origin.IsFinite() && bounds.width_m > 0.0 && bounds.height_m > 0.0 &&
+        std::isfinite(bounds.width_m) && std::isfinite(bounds.height_m) && std::isfinite(bounds.resolution_m) &&
+        bounds.resolution_m > 0.0))
+    return fail(HybridAStarStatus::kInvalidInput, "the collision checker's map bounds are empty or not finite");
+  s.checker = &checker;
+  s.goal = goal;
+  s.checks = 0;
+  if (!bounds.Contains(start.x(), start.y())) return fail(HybridAStarStatus::kStartOutsideMap, "the start position lies outside the map");
+  if (!bounds.Contains(goal.x(), goal.y())) return fail(HybridAStarStatus::kGoalOutsideMap, "the goal position lies outside the map");
+  ++s.checks;
+  if (checker.FreeDistance(start) < 0.0) return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
+  ++s.checks;
+  if (checker.FreeDistance(goal) < 0.0) return fail(HybridAStarStatus::kGoalInCollision, "the vehicle collides at the goal pose");
+
+  const double step = std::min(o.collision_step_m, 0.5 * bounds.resolution_m);
+  s.PrepareRays(step);
+  s.bin_m = std::max(1.0, std::round(o.xy_bin_m / bounds.resolution_m)) * bounds.resolution_m;
+  s.heading_bin_rad = kTwoPi / o.heading_bins;
+  if (o.heuristic == HybridAStarHeuristic::kAdmissible) {
+    s.obstacle.Build(checker, bounds, s.bin_m, goal);
+    if (!std::isfinite(s.obstacle.Lookup(start.x(), start.y())))
+      return fail(HybridAStarStatus::kNoPath, "the goal cannot be reached: obstacles separate it from the start");
+  }
+
+  s.nodes.clear();
+  s.open.Clear();
+  s.bins.Reset();
+  {
+    Node n;
+    n.x = start.x();
+    n.y = start.y();
+    n.theta = start.theta();
+    n.g = 0.0;
+    n.f = s.Heuristic(n.x, n.y, n.theta);
+    s.nodes.push_back(n);
+    bool inserted;
+    *s.bins.FindOrInsert(s.BinKey(n.x, n.y, n.theta), &inserted) = 0;
+    s.open.Push(s.nodes, 0);
+    result.statistics.nodes_generated = 1;
+  }
+
+  HybridAStarStatistics& stats = result.statistics;
+  int found = -1;
+  ReedsSheppPath shot;
+  bool found_by_shot = false;
+  while (true) {
+    if (s.open.empty()) {
+      result.status = HybridAStarStatus::kNoPath;
+      result.message = "the search space is exhausted: no path at this discretisation";
+      break;
+    }
+    if (stats.expansions >= o.max_expansions) {
+      result.status = HybridAStarStatus::kBudgetExhausted;
+      result.message = "the expansion budget (max_expansions = " + std::to_string(o.max_expansions) + ") ran out";
+      break;
+    }
+    if ((stats.expansions & 31) == 31) {
+      if (elapsed() > o.max_planning_time_s) {
+        result.status = HybridAStarStatus::kBudgetExhausted;
+        result.message = "the time budget (max_planning_time_s) ran out";
+        break;
+      }
+      if (cancel && cancel()) {
+        result.status = HybridAStarStatus::kCancelled;
+        result.message = "the cancel predicate stopped the search";
+        break;
+      }
+    }
+    const int current = s.open.Pop(s.nodes);
+    s.nodes[static_cast<std::size_t>(current)].closed = true;
+    const Node node = s.nodes[static_cast<std::size_t>(current)];
+    if (s.InGoalTolerance(node)) {
+      found = current;
+      break;
+    }
+    if (o.analytic_shot_interval > 0 && stats.expansions % o.analytic_shot_interval == 0) {
+      ++stats.analytic_shots;
+      const Pose2 from(node.x, node.y, node.theta);
+      const ReedsSheppPath candidate = s.rs.Shortest(from, goal);
+      bool free = candidate.valid();
+      bool reverse_ok = true;
+      Pose2 q = from;
+      for (int i = 0; free && i < candidate.num_segments; ++i) {
+        const double len = candidate.segments[static_cast<std::size_t>(i)].length_m;
+        if (len < -1e-9 && !o.allow_reverse) reverse_ok = false;
+        free = reverse_ok && s.TraceArc(q, candidate.Curvature(i), len, step);
+        q = PropagateArc(q, candidate.Curvature(i), len);
+      }
+      if (free) {
+        found = current;
+        shot = candidate;
+        found_by_shot = true;
+        break;
+      }
+    }
+    ++stats.expansions;
+
+    const double c = std::cos(node.theta), sn = std::sin(node.theta);
+    for (const Ray& ray : s.rays) {
+      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn);
+      for (std::size_t j = 0; j < ray.primitives.size(); ++j) {
+        if (ray.end_sample[j] >= free_count) break;
+        const int pi = ray.primitives[j];
+        const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
+        const RaySample& q = ray.samples[static_cast<std::size_t>(ray.end_sample[j])];
+        const double x = node.x + c * q.dx - sn * q.dy, y = node.y + sn * q.dx + c * q.dy;
+        const double theta = WrapAngle(node.theta + p.curvature_per_m * p.arc_length_m);
+        double g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
+                   o.steering_change_weight * std::abs(p.steering_rad - node.steering);
+        if (node.direction != 0 && node.direction != ray.direction) g += o.gear_switch_penalty;
+        bool inserted;
+        int* slot = s.bins.FindOrInsert(s.BinKey(x, y, theta), &inserted);
+        if (!inserted) {
+          if (*slot < 0) continue;  // a bin from which the goal is unreachable
+          Node& existing = s.nodes[static_cast<std::size_t>(*slot)];
+          if (existing.closed || g >= existing.g) continue;
+          existing.f = g + s.Heuristic(x, y, theta);
+          existing.x = x;
+          existing.y = y;
+          existing.theta = theta;
+          existing.g = g;
+          existing.steering = p.steering_rad;
+          existing.parent = current;
+          existing.primitive = pi;
+          existing.direction = static_cast<std::int8_t>(ray.direction);
+          s.open.Decreased(s.nodes, *slot);
+          continue;
+        }
+        const double h = s.Heuristic(x, y, theta);
+        if (!std::isfinite(h)) continue;  // the 2-D search says the goal is unreachable from here
+        Node child;
+        child.x = x;
+        child.y = y;
+        child.theta = theta;
+        child.g = g;
+        child.f = g + h;
+        child.steering = p.steering_rad;
+        child.parent = current;
+        child.primitive = pi;
+        child.direction = static_cast<std::int8_t>(ray.direction);
+        *slot = static_cast<int>(s.nodes.size());
+        s.nodes.push_back(child);
+        s.open.Push(s.nodes, *slot);
+        ++stats.nodes_generated;
+      }
+    }
+  }
+
+  if (found >= 0) s.Finish(found, found_by_shot ? &shot : nullptr, start, &result);
+  if (o.record_search_tree) {
+    for (const Node& n : s.nodes) {
+      if (n.parent < 0) continue;
+      const Node& p = s.nodes[static_cast<std::size_t>(n.parent)];
+      result.search_tree.push_back({Pose2(p.x, p.y, p.theta), Pose2(n.x, n.y, n.theta),
+                                    n.direction > 0 ? Direction::kForward : Direction::kReverse});
+    }
+  }
+  stats.collision_checks = s.checks;
+  stats.planning_time_s = elapsed();
+  return result;
+}
+
+}  // namespace rteb

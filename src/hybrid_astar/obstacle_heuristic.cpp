@@ -1,0 +1,76 @@
+#include "obstacle_heuristic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace rteb {
+namespace hybrid_astar_detail {
+
+void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m,
+                              const Pose2& goal) {
+  bounds_ = bounds;
+  cos_ = std::cos(bounds.origin.theta());
+  sin_ = std::sin(bounds.origin.theta());
+  cell_m_ = cell_m;
+  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width_m / cell_m - 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height_m / cell_m - 1e-9)));
+  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  dist_.assign(n, std::numeric_limits<float>::infinity());
+  blocked_.assign(n, 0);
+  const double half_diagonal = cell_m * std::sqrt(0.5);
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      const Eigen::Vector2d c = bounds.origin.Transform({(i + 0.5) * cell_m, (j + 0.5) * cell_m});
+      blocked_[static_cast<std::size_t>(j) * nx_ + i] = checker.RegionBlocked(c.x(), c.y(), half_diagonal) ? 1 : 0;
+    }
+  }
+  const int g = CellOf(goal.x(), goal.y());
+  if (g < 0) return;
+  heap_.clear();
+  dist_[static_cast<std::size_t>(g)] = 0.0f;
+  heap_.push_back({0.0f, g});
+  const auto greater = std::greater<std::pair<float, int>>();
+  constexpr float kDiag = 1.41421356f;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), greater);
+    const auto [d, c] = heap_.back();
+    heap_.pop_back();
+    if (d > dist_[static_cast<std::size_t>(c)]) continue;
+    const int ci = c % nx_, cj = c / nx_;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const int ni = ci + di, nj = cj + dj;
+        if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_) continue;
+        const int nc = nj * nx_ + ni;
+        if (blocked_[static_cast<std::size_t>(nc)]) continue;
+        const float nd = d + ((di != 0 && dj != 0) ? kDiag : 1.0f);
+        if (nd < dist_[static_cast<std::size_t>(nc)]) {
+          dist_[static_cast<std::size_t>(nc)] = nd;
+          heap_.push_back({nd, nc});
+          std::push_heap(heap_.begin(), heap_.end(), greater);
+        }
+      }
+    }
+  }
+}
+
+int ObstacleHeuristic::CellOf(double x_m, double y_m) const {
+  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
+  const int i = static_cast<int>(std::floor(lx / cell_m_)), j = static_cast<int>(std::floor(ly / cell_m_));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
+  return j * nx_ + i;
+}
+
+double ObstacleHeuristic::Lookup(double x_m, double y_m) const {
+  const int c = CellOf(x_m, y_m);
+  if (c < 0) return std::numeric_limits<double>::infinity();
+  const float d = dist_[static_cast<std::size_t>(c)];
+  if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, (static_cast<double>(d) / 1.0824 - 2.0) * cell_m_);
+}
+
+}  // namespace hybrid_astar_detail
+}  // namespace rteb

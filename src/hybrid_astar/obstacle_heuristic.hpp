@@ -1,0 +1,39 @@
+// Private: the 2-D obstacle-aware cost-to-go of the admissible heuristic.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "rteb/core/pose2.hpp"
+#include "rteb/hybrid_astar/collision_checker.hpp"
+
+namespace rteb {
+namespace hybrid_astar_detail {
+
+/// Dijkstra from the goal over a square grid covering the map bounds (8-connected, edge costs
+/// 1 and sqrt 2 cells). A cell is blocked only when the checker says no reference point in it
+/// can be free at any heading, so the distances are lower bounds of the reference point's path
+/// length up to the grid's discretisation, which Lookup removes: it returns
+/// max(0, D / 1.0824 - 2 cells) (1.0824 = the worst ratio of octile to Euclidean length).
+class ObstacleHeuristic {
+ public:
+  /// Computes the cost-to-go field; buffers are reused between calls.
+  void Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m, const Pose2& goal);
+  /// The lower bound of the remaining path length from (x_m, y_m), metres; +infinity where the
+  /// goal cannot be reached.
+  double Lookup(double x_m, double y_m) const;
+
+ private:
+  int CellOf(double x_m, double y_m) const;
+
+  MapBounds bounds_;
+  double cos_ = 1.0, sin_ = 0.0;
+  double cell_m_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<float> dist_;
+  std::vector<unsigned char> blocked_;
+  std::vector<std::pair<float, int>> heap_;
+};
+
+}  // namespace hybrid_astar_detail
+}  // namespace rteb

@@ -1,0 +1,383 @@
+#include "rteb/hybrid_astar/hybrid_astar.hpp"
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rteb/core/angle.hpp"
+#include "rteb/core/collision.hpp"
+#include "rteb/hybrid_astar/arc.hpp"
+#include "rteb/voronoi/distance_map.hpp"
+#include "support/scenario_worlds.hpp"
+
+namespace rteb {
+namespace {
+
+using testing::Scenario;
+using testing::Vehicle;
+
+struct Planned {
+  HybridAStarResult result;
+  HybridAStar::Options options;
+};
+
+// A distance map and checker built from the scenario's grid.
+struct World {
+  explicit World(const Scenario& s) : scenario(s) {
+    const Status st = map.Build(s.grid);
+    EXPECT_TRUE(st.ok()) << st.message();
+    checker = std::make_unique<CircleFootprintChecker>(map, s.vehicle.footprint, CircleFootprintChecker::Options());
+  }
+  Scenario scenario;
+  DistanceMap map;
+  std::unique_ptr<CircleFootprintChecker> checker;
+};
+
+Planned PlanIn(const World& w, HybridAStar::Options options = HybridAStar::Options()) {
+  HybridAStar planner(w.scenario.vehicle.model, options);
+  return {planner.Plan(w.scenario.start, w.scenario.goal, *w.checker), options};
+}
+
+// Every property a found path must have.
+void ExpectGoodPath(const World& w, const Planned& p) {
+  const Scenario& s = w.scenario;
+  const HybridAStarResult& r = p.result;
+  ASSERT_EQ(r.status, HybridAStarStatus::kFound) << s.name << " / " << s.vehicle.name << ": " << r.BriefReport();
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_EQ(r.path.poses.front().pose, s.start) << "the path must start exactly at the start";
+  const Pose2& last = r.path.poses.back().pose;
+  EXPECT_LE(Distance(last, s.goal), p.options.goal_position_tolerance_m + 1e-9);
+  EXPECT_LE(std::abs(AngleDiff(last.theta(), s.goal.theta())), p.options.goal_heading_tolerance_rad + 1e-9);
+  if (r.statistics.goal_by_analytic_shot) {
+    EXPECT_LT(Distance(last, s.goal), 1e-6);
+  }
+  const double kappa_max = s.vehicle.model.MaxCurvature();
+  double length = 0.0;
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const PathPose& pp = r.path.poses[i];
+    EXPECT_FALSE(FootprintCollides(s.grid, s.vehicle.footprint, pp.pose))
+        << s.name << " / " << s.vehicle.name << ": pose " << i << " " << pp.pose << " collides";
+    if (i == 0) continue;
+    const PathPose& prev = r.path.poses[i - 1];
+    const double chord = Distance(prev.pose, pp.pose);
+    EXPECT_LE(chord, p.options.path_spacing_m + 1e-9);
+    // Consecutive poses lie on one arc of curvature <= kappa_max driven in prev's direction:
+    // the arc through both with prev's heading reproduces pp's heading.
+    const double dtheta = AngleDiff(pp.pose.theta(), prev.pose.theta());
+    const Eigen::Vector2d local = prev.pose.InverseTransform(pp.pose.position());
+    const double sign = static_cast<int>(prev.direction);
+    ASSERT_GT(sign * local.x(), 0.0) << "pose " << i << " is not reached driving " << ToString(prev.direction);
+    // On an arc the chord's direction is the mean heading: atan2(ly, lx) = dtheta / 2.
+    EXPECT_NEAR(std::atan2(local.y() * sign, local.x() * sign), dtheta / 2.0, 1e-6) << "pose " << i;
+    const double s_len = std::abs(dtheta) < 1e-12 ? chord : chord * (dtheta / 2.0) / std::sin(dtheta / 2.0);
+    EXPECT_LE(std::abs(dtheta) / s_len, kappa_max * (1.0 + 1e-6) + 1e-9) << "pose " << i;
+    length += std::abs(s_len);
+  }
+  EXPECT_NEAR(length, r.statistics.path_length_m, 1e-6 * std::max(1.0, length));
+  EXPECT_EQ(static_cast<int>(r.path.Cusps().size()), r.statistics.direction_changes);
+  EXPECT_GT(r.statistics.planning_time_s, 0.0);
+  EXPECT_GT(r.statistics.collision_checks, 0);
+}
+
+bool HasReverse(const Path& path) {
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    if (path.poses[i].direction == Direction::kReverse) return true;
+  return false;
+}
+
+std::vector<Vehicle> Vehicles() { return {testing::Hunter2Vehicle(), testing::SmallRobot()}; }
+
+TEST(HybridAStarOptions, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(HybridAStar::Options().IsValid(&why)) << why;
+  EXPECT_TRUE(CircleFootprintChecker::Options().IsValid(&why)) << why;
+}
+
+TEST(HybridAStarOptions, DefaultsAreThePapers) {
+  const HybridAStar::Options o;
+  EXPECT_EQ(o.steering_resolution, 0.3);
+  EXPECT_EQ(o.arc_resolution, 0.5);
+  EXPECT_EQ(o.max_arc_length_m, 1.0);
+  EXPECT_EQ(o.forward_weight, 1.0);
+  EXPECT_EQ(o.backward_weight, 1.0);
+  EXPECT_EQ(o.steering_weight, 0.5);
+  EXPECT_EQ(o.steering_change_weight, 0.01);
+  EXPECT_EQ(o.heuristic_weight, 5.0);
+  EXPECT_EQ(o.tie_breaking, 1.0001);
+  EXPECT_EQ(o.gear_switch_penalty, 0.0);
+  EXPECT_EQ(o.heading_bins, 72);
+  EXPECT_EQ(o.heuristic, HybridAStarHeuristic::kPaper);
+}
+
+TEST(HybridAStarOptions, IsValidNamesTheBrokenField) {
+  struct Case {
+    const char* field;
+    void (*breaks)(HybridAStar::Options*);
+  };
+  const Case cases[] = {
+      {"steering_resolution", [](HybridAStar::Options* o) { o->steering_resolution = 0.0; }},
+      {"arc_resolution", [](HybridAStar::Options* o) { o->arc_resolution = 1.5; }},
+      {"max_arc_length_m", [](HybridAStar::Options* o) { o->max_arc_length_m = std::nan(""); }},
+      {"forward_weight", [](HybridAStar::Options* o) { o->forward_weight = 0.0; }},
+      {"backward_weight", [](HybridAStar::Options* o) { o->backward_weight = -1.0; }},
+      {"steering_weight", [](HybridAStar::Options* o) { o->steering_weight = -0.1; }},
+      {"steering_change_weight", [](HybridAStar::Options* o) { o->steering_change_weight = INFINITY; }},
+      {"gear_switch_penalty", [](HybridAStar::Options* o) { o->gear_switch_penalty = -1.0; }},
+      {"heuristic_weight", [](HybridAStar::Options* o) { o->heuristic_weight = 0.0; }},
+      {"tie_breaking", [](HybridAStar::Options* o) { o->tie_breaking = 0.99; }},
+      {"xy_bin_m", [](HybridAStar::Options* o) { o->xy_bin_m = 0.0; }},
+      {"heading_bins", [](HybridAStar::Options* o) { o->heading_bins = 2; }},
+      {"collision_step_m", [](HybridAStar::Options* o) { o->collision_step_m = 0.0; }},
+      {"goal_position_tolerance_m", [](HybridAStar::Options* o) { o->goal_position_tolerance_m = 0.0; }},
+      {"goal_heading_tolerance_rad", [](HybridAStar::Options* o) { o->goal_heading_tolerance_rad = -1.0; }},
+      {"analytic_shot_interval", [](HybridAStar::Options* o) { o->analytic_shot_interval = -1; }},
+      {"max_expansions", [](HybridAStar::Options* o) { o->max_expansions = 0; }},
+      {"max_planning_time_s", [](HybridAStar::Options* o) { o->max_planning_time_s = 0.0; }},
+      {"path_spacing_m", [](HybridAStar::Options* o) { o->path_spacing_m = 0.0; }},
+  };
+  for (const Case& c : cases) {
+    HybridAStar::Options o;
+    c.breaks(&o);
+    std::string why;
+    EXPECT_FALSE(o.IsValid(&why)) << c.field;
+    EXPECT_NE(why.find(c.field), std::string::npos) << why;
+    EXPECT_THROW(HybridAStar(AckermannModel::Hunter2(), o), std::invalid_argument) << c.field;
+  }
+  CircleFootprintChecker::Options co;
+  co.safety_margin_m = -1.0;
+  std::string why;
+  EXPECT_FALSE(co.IsValid(&why));
+  EXPECT_NE(why.find("safety_margin_m"), std::string::npos);
+}
+
+TEST(HybridAStarOptions, RejectsInvalidModel) {
+  AckermannModel m = AckermannModel::Hunter2();
+  m.wheelbase_m = -1.0;
+  EXPECT_THROW(HybridAStar(m, HybridAStar::Options()), std::invalid_argument);
+}
+
+TEST(HybridAStarStatus, EveryStatusHasADistinctName) {
+  const HybridAStarStatus all[] = {HybridAStarStatus::kFound,          HybridAStarStatus::kStartInCollision,
+                                   HybridAStarStatus::kGoalInCollision, HybridAStarStatus::kStartOutsideMap,
+                                   HybridAStarStatus::kGoalOutsideMap,  HybridAStarStatus::kNoPath,
+                                   HybridAStarStatus::kBudgetExhausted, HybridAStarStatus::kCancelled,
+                                   HybridAStarStatus::kInvalidInput};
+  std::set<std::string> names;
+  for (HybridAStarStatus s : all) names.insert(ToString(s));
+  EXPECT_EQ(names.size(), 9u);
+  EXPECT_STREQ(ToString(HybridAStarHeuristic::kPaper), "paper");
+  EXPECT_STREQ(ToString(HybridAStarHeuristic::kAdmissible), "admissible");
+  const HybridAStarResult unrun;
+  EXPECT_FALSE(unrun.IsSolutionUsable());
+  EXPECT_FALSE(unrun.message.empty());
+}
+
+TEST(HybridAStarScenarios, EveryTwentyMetreScenarioIsSolvedWithThePapersHeuristic) {
+  for (const Vehicle& v : Vehicles()) {
+    for (const std::string& name : testing::TwentyMetreScenarioNames()) {
+      SCOPED_TRACE(name + " / " + v.name);
+      const World w(testing::ScenarioByName(name, v));
+      ExpectGoodPath(w, PlanIn(w));
+    }
+  }
+}
+
+TEST(HybridAStarScenarios, EveryTwentyMetreScenarioIsSolvedWithTheAdmissibleHeuristic) {
+  HybridAStar::Options o;
+  o.heuristic = HybridAStarHeuristic::kAdmissible;
+  for (const std::string& name : testing::TwentyMetreScenarioNames()) {
+    SCOPED_TRACE(name);
+    const World w(testing::ScenarioByName(name));
+    ExpectGoodPath(w, PlanIn(w, o));
+  }
+}
+
+TEST(HybridAStarScenarios, WithoutShotsTheGoalToleranceEndsTheSearch) {
+  // The paper's heuristic ignores the heading, so without Reeds-Shepp shots the goal test needs
+  // a tolerance of the order of the bins (0.5 m, 5 degrees) and the primitives' heading steps.
+  HybridAStar::Options o;
+  o.analytic_shot_interval = 0;
+  o.goal_position_tolerance_m = 0.3;
+  o.goal_heading_tolerance_rad = 0.2;
+  const World w(testing::Open());
+  const Planned p = PlanIn(w, o);
+  ExpectGoodPath(w, p);
+  EXPECT_FALSE(p.result.statistics.goal_by_analytic_shot);
+  EXPECT_EQ(p.result.statistics.analytic_shots, 0);
+}
+
+TEST(HybridAStarScenarios, ParallelParkingReversesForEveryLateralDisplacement) {
+  for (const Vehicle& v : Vehicles()) {
+    for (double lateral = 2.0; lateral <= 4.0 + 1e-9; lateral += 0.5) {
+      SCOPED_TRACE(v.name + " lateral " + std::to_string(lateral));
+      const World w(testing::ParallelPark(lateral, v));
+      const Planned p = PlanIn(w);
+      ExpectGoodPath(w, p);
+      EXPECT_TRUE(HasReverse(p.result.path));
+    }
+  }
+}
+
+TEST(HybridAStarScenarios, UTurnReverses) {
+  for (const Vehicle& v : Vehicles()) {
+    SCOPED_TRACE(v.name);
+    const World w(testing::UTurn(v));
+    const Planned p = PlanIn(w);
+    ExpectGoodPath(w, p);
+    EXPECT_TRUE(HasReverse(p.result.path));
+    EXPECT_GE(p.result.statistics.direction_changes, 1);
+  }
+}
+
+TEST(HybridAStarScenarios, ResultsAreDeterministic) {
+  for (const std::string& name : testing::TwentyMetreScenarioNames()) {
+    const World w(testing::ScenarioByName(name));
+    HybridAStar planner(w.scenario.vehicle.model, HybridAStar::Options());
+    const HybridAStarResult a = planner.Plan(w.scenario.start, w.scenario.goal, *w.checker);
+    const HybridAStarResult b = planner.Plan(w.scenario.start, w.scenario.goal, *w.checker);  // reused buffers
+    const Planned c = PlanIn(w);                                                             // a new planner
+    ASSERT_EQ(a.status, HybridAStarStatus::kFound) << name;
+    for (const HybridAStarResult* other : {&b, &c.result}) {
+      ASSERT_EQ(other->path.size(), a.path.size()) << name;
+      for (std::size_t i = 0; i < a.path.size(); ++i) {
+        EXPECT_EQ(other->path.poses[i].pose, a.path.poses[i].pose) << name << " pose " << i;
+        EXPECT_EQ(other->path.poses[i].direction, a.path.poses[i].direction);
+      }
+      EXPECT_EQ(other->statistics.expansions, a.statistics.expansions);
+    }
+  }
+}
+
+TEST(HybridAStarScenarios, GearSwitchPenaltyRemovesDirectionChanges) {
+  // Without shots (a shot is the shortest Reeds-Shepp path, whatever its cusps) the search alone
+  // decides; in `open` the unpenalised search backs up once, the penalised one does not.
+  HybridAStar::Options o;
+  o.analytic_shot_interval = 0;
+  o.goal_position_tolerance_m = 0.5;
+  o.goal_heading_tolerance_rad = 0.3;
+  const World w(testing::Open());
+  const Planned unpenalised = PlanIn(w, o);
+  o.gear_switch_penalty = 20.0;
+  const Planned penalised = PlanIn(w, o);
+  ExpectGoodPath(w, penalised);
+  ExpectGoodPath(w, unpenalised);
+  EXPECT_LT(penalised.result.statistics.direction_changes, unpenalised.result.statistics.direction_changes);
+  EXPECT_FALSE(HasReverse(penalised.result.path));
+}
+
+TEST(HybridAStarScenarios, SearchTreeIsRecordedOnRequest) {
+  const World w(testing::WallGap());
+  HybridAStar::Options o;
+  EXPECT_TRUE(PlanIn(w, o).result.search_tree.empty());
+  o.record_search_tree = true;
+  const Planned p = PlanIn(w, o);
+  ASSERT_EQ(p.result.status, HybridAStarStatus::kFound);
+  EXPECT_EQ(static_cast<int>(p.result.search_tree.size()), p.result.statistics.nodes_generated - 1);
+  for (const SearchTreeEdge& e : p.result.search_tree) {
+    const double d = Distance(e.from, e.to);
+    EXPECT_GT(d, 0.5 * o.max_arc_length_m);
+    EXPECT_LE(d, 2.0 * o.max_arc_length_m + 1e-9);
+  }
+}
+
+TEST(HybridAStarScenarios, PathSpacingIsHonoured) {
+  const World w(testing::UTurn());
+  HybridAStar::Options o;
+  o.path_spacing_m = 0.03;
+  ExpectGoodPath(w, PlanIn(w, o));
+}
+
+// ---- Failure statuses ----
+
+TEST(HybridAStarFailures, StartInCollision) {
+  World w(testing::WallGap());
+  w.scenario.start = Pose2(10.0, 5.0, 0.0);  // inside the wall
+  const Planned p = PlanIn(w);
+  EXPECT_EQ(p.result.status, HybridAStarStatus::kStartInCollision) << p.result.message;
+  EXPECT_FALSE(p.result.IsSolutionUsable());
+  EXPECT_TRUE(p.result.path.empty());
+}
+
+TEST(HybridAStarFailures, GoalInCollision) {
+  World w(testing::WallGap());
+  w.scenario.goal = Pose2(10.0, 5.0, kPi / 2);
+  EXPECT_EQ(PlanIn(w).result.status, HybridAStarStatus::kGoalInCollision);
+}
+
+TEST(HybridAStarFailures, StartOrGoalOutsideTheMap) {
+  World w(testing::Open());
+  w.scenario.start = Pose2(-1.0, 5.0, 0.0);
+  EXPECT_EQ(PlanIn(w).result.status, HybridAStarStatus::kStartOutsideMap);
+  World w2(testing::Open());
+  w2.scenario.goal = Pose2(5.0, 25.0, 0.0);
+  EXPECT_EQ(PlanIn(w2).result.status, HybridAStarStatus::kGoalOutsideMap);
+}
+
+TEST(HybridAStarFailures, NonFinitePoseIsInvalidInput) {
+  World w(testing::Open());
+  w.scenario.start = Pose2(std::nan(""), 5.0, 0.0);
+  const Planned p = PlanIn(w);
+  EXPECT_EQ(p.result.status, HybridAStarStatus::kInvalidInput);
+  EXPECT_NE(p.result.message.find("start"), std::string::npos);
+  World w2(testing::Open());
+  w2.scenario.goal = Pose2(5.0, 5.0, INFINITY);
+  EXPECT_EQ(PlanIn(w2).result.status, HybridAStarStatus::kInvalidInput);
+}
+
+// A small map with the goal enclosed by a ring of obstacles.
+Scenario EnclosedGoal() {
+  Scenario s{"enclosed", testing::EmptyGrid(8.0), Pose2(1.5, 1.5, 0.0), Pose2(5.5, 5.5, 0.0),
+             testing::Hunter2Vehicle()};
+  testing::FillRect(&s.grid, 3.5, 3.5, 7.5, 4.0);
+  testing::FillRect(&s.grid, 3.5, 7.0, 7.5, 7.5);
+  testing::FillRect(&s.grid, 3.5, 3.5, 4.0, 7.5);
+  testing::FillRect(&s.grid, 7.0, 3.5, 7.5, 7.5);
+  return s;
+}
+
+TEST(HybridAStarFailures, EnclosedGoalHasNoPath) {
+  for (HybridAStarHeuristic h : {HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kAdmissible}) {
+    const World w(EnclosedGoal());
+    HybridAStar::Options o;
+    o.heuristic = h;
+    o.max_planning_time_s = 30.0;
+    const Planned p = PlanIn(w, o);
+    EXPECT_EQ(p.result.status, HybridAStarStatus::kNoPath) << ToString(h) << ": " << p.result.BriefReport();
+  }
+}
+
+TEST(HybridAStarFailures, TinyBudgetIsExhausted) {
+  const World w(testing::NarrowGap());
+  HybridAStar::Options o;
+  o.max_expansions = 3;
+  const Planned p = PlanIn(w, o);
+  EXPECT_EQ(p.result.status, HybridAStarStatus::kBudgetExhausted);
+  EXPECT_EQ(p.result.statistics.expansions, 3);
+  EXPECT_NE(p.result.message.find("max_expansions"), std::string::npos);
+  o.max_expansions = 1000000;
+  o.max_planning_time_s = 1e-9;
+  o.analytic_shot_interval = 0;
+  const Planned t = PlanIn(w, o);
+  EXPECT_EQ(t.result.status, HybridAStarStatus::kBudgetExhausted);
+  EXPECT_NE(t.result.message.find("max_planning_time_s"), std::string::npos);
+}
+
+TEST(HybridAStarFailures, CancelPredicateStopsTheSearch) {
+  const World w(testing::NarrowGap());
+  HybridAStar::Options o;
+  o.analytic_shot_interval = 0;
+  HybridAStar planner(w.scenario.vehicle.model, o);
+  int polls = 0;
+  const HybridAStarResult r =
+      planner.Plan(w.scenario.start, w.scenario.goal, *w.checker, [&polls]() { return ++polls >= 2; });
+  EXPECT_EQ(r.status, HybridAStarStatus::kCancelled);
+  EXPECT_EQ(polls, 2);
+}
+
+}  // namespace
+}  // namespace rteb
