@@ -1,0 +1,508 @@
+#pragma once
+
+// The cost terms of the timed elastic band as Ceres cost functions with analytic Jacobians
+// (private to rteb::teb; tests/teb/cost_terms_test.cpp checks every Jacobian against central
+// differences). Each term is one small object. Parameter blocks: a pose is 3 doubles
+// (x m, y m, theta rad), a time interval 1 double (s). Jacobians are row-major per block; Ceres
+// passes a null block pointer for constant blocks (the fixed start and goal), which every term
+// honours.
+//
+// Errors follow TEB (Rösmann et al. 2012/2013/2017): hinge penalties with a margin epsilon, each
+// residual scaled by sqrt(weight) so that the cost 1/2 r^2 is weight/2 * error^2 (g2o's
+// weight * error^2 up to the common factor 1/2). docs/teb.md lists them all.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <ceres/cost_function.h>
+#include <ceres/sized_cost_function.h>
+
+#include "rteb/core/angle.hpp"
+#include "rteb/core/field2d.hpp"
+#include "rteb/core/footprint.hpp"
+
+namespace rteb {
+namespace teb_internal {
+
+/// Values the terms read at evaluation time and the optimiser changes between solves without
+/// rebuilding the problem.
+struct CostContext {
+  /// Clearance field (distance to the nearest obstacle, metres); not owned.
+  const Field2D* clearance = nullptr;
+  /// Multiplies the obstacle weight (weight_adapt_factor^outer_iteration).
+  double obstacle_weight_scale = 1.0;
+  /// Robot velocity at the start: signed speed m/s, yaw rate rad/s.
+  double start_v = 0.0;
+  double start_omega = 0.0;
+  /// Velocity wanted at the goal.
+  double goal_v = 0.0;
+  double goal_omega = 0.0;
+};
+
+/// A hinge value and its slope d value / d x.
+struct Hinge {
+  double value = 0.0;
+  double slope = 0.0;
+};
+
+/// The penalty of x outside [lo + eps, hi - eps] (TEB penaltyBoundToInterval). A margin never
+/// moves a bound across zero, so that [0, hi] (no reversing) still admits slow forward motion.
+inline Hinge BoundToInterval(double x, double lo, double hi, double eps) {
+  double lo_eff = lo + eps, hi_eff = hi - eps;
+  if (lo <= 0.0 && lo_eff > 0.0) lo_eff = 0.0;
+  if (hi >= 0.0 && hi_eff < 0.0) hi_eff = 0.0;
+  if (x < lo_eff) return {lo_eff - x, -1.0};
+  if (x > hi_eff) return {x - hi_eff, 1.0};
+  return {};
+}
+
+/// The penalty of x below a + eps (TEB penaltyBoundFromBelow).
+inline Hinge BoundFromBelow(double x, double a, double eps) {
+  if (x < a + eps) return {a + eps - x, -1.0};
+  return {};
+}
+
+/// Smoothing of |d| (metres) so that its gradient exists at d = 0.
+inline constexpr double kDistanceEpsilon = 1e-6;
+/// Width of the smooth sign s(u) = u / sqrt(u^2 + c^2) of the motion along the heading, metres
+/// (TEB uses a fast sigmoid of 100 u: the same scale).
+inline constexpr double kSignScale = 0.01;
+
+/// Signed speed and yaw rate of a segment (pose a -> pose b in dt) with their gradients with
+/// respect to (x_a, y_a, theta_a, x_b, y_b, theta_b, dt).
+struct SegmentMotion {
+  double v = 0.0;
+  double omega = 0.0;
+  double u = 0.0;     // motion along heading a, metres
+  double dist = 0.0;  // smoothed segment length, metres
+  double dv[7] = {0, 0, 0, 0, 0, 0, 0};
+  double domega[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+
+inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, double dt) {
+  SegmentMotion m;
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double ca = std::cos(a[2]), sa = std::sin(a[2]);
+  m.dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
+  m.u = dx * ca + dy * sa;
+  const double den = std::sqrt(m.u * m.u + kSignScale * kSignScale);
+  const double s = m.u / den;
+  const double ds_du = kSignScale * kSignScale / (den * den * den);
+  m.v = s * m.dist / dt;
+  const double inv_dt = 1.0 / dt;
+  const double k = ds_du * m.dist * inv_dt;  // d v / d u
+  const double ks = s * inv_dt / m.dist;     // d v / d dx = k * ca + ks * dx
+  m.dv[0] = -k * ca - ks * dx;
+  m.dv[1] = -k * sa - ks * dy;
+  m.dv[2] = k * (-dx * sa + dy * ca);
+  m.dv[3] = k * ca + ks * dx;
+  m.dv[4] = k * sa + ks * dy;
+  m.dv[5] = 0.0;
+  m.dv[6] = -m.v * inv_dt;
+  const double dtheta = AngleDiff(b[2], a[2]);
+  m.omega = dtheta * inv_dt;
+  m.domega[2] = -inv_dt;
+  m.domega[5] = inv_dt;
+  m.domega[6] = -m.omega * inv_dt;
+  return m;
+}
+
+/// Time optimality: r = sqrt(w) * Delta T. Block: dt.
+class TimeOptimalCost final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  explicit TimeOptimalCost(double weight) : sqrt_w_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    r[0] = sqrt_w_ * p[0][0];
+    if (j && j[0]) j[0][0] = sqrt_w_;
+    return true;
+  }
+
+ private:
+  double sqrt_w_;
+};
+
+/// Speed within [-v_back, v_max] and yaw rate within [-omega_max, omega_max]:
+/// r = (sqrt(w_v) h(v), sqrt(w_omega) h(omega)). Blocks: pose a, pose b, dt.
+class VelocityCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
+ public:
+  VelocityCost(double weight_v, double weight_omega, double max_reverse_speed, double max_speed, double max_omega,
+               double epsilon)
+      : sv_(std::sqrt(weight_v)), sw_(std::sqrt(weight_omega)), v_lo_(-max_reverse_speed), v_hi_(max_speed),
+        w_max_(max_omega), eps_(epsilon) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const SegmentMotion m = ComputeSegmentMotion(p[0], p[1], p[2][0]);
+    const Hinge hv = BoundToInterval(m.v, v_lo_, v_hi_, eps_);
+    const Hinge hw = BoundToInterval(m.omega, -w_max_, w_max_, eps_);
+    r[0] = sv_ * hv.value;
+    r[1] = sw_ * hw.value;
+    if (!j) return true;
+    const double cv = sv_ * hv.slope, cw = sw_ * hw.slope;
+    for (int blk = 0; blk < 2; ++blk) {
+      if (!j[blk]) continue;
+      for (int c = 0; c < 3; ++c) {
+        j[blk][c] = cv * m.dv[3 * blk + c];
+        j[blk][3 + c] = cw * m.domega[3 * blk + c];
+      }
+    }
+    if (j[2]) {
+      j[2][0] = cv * m.dv[6];
+      j[2][1] = cw * m.domega[6];
+    }
+    return true;
+  }
+
+ private:
+  double sv_, sw_, v_lo_, v_hi_, w_max_, eps_;
+};
+
+/// Longitudinal and yaw acceleration of two consecutive segments within their limits:
+/// a = 2 (v_2 - v_1) / (dt_1 + dt_2), alpha likewise. Blocks: pose a, pose b, pose c, dt_1, dt_2.
+class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1> {
+ public:
+  AccelerationCost(double weight_a, double weight_alpha, double max_accel, double max_alpha, double epsilon)
+      : sa_(std::sqrt(weight_a)), sw_(std::sqrt(weight_alpha)), a_max_(max_accel), alpha_max_(max_alpha),
+        eps_(epsilon) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const SegmentMotion m1 = ComputeSegmentMotion(p[0], p[1], p[3][0]);
+    const SegmentMotion m2 = ComputeSegmentMotion(p[1], p[2], p[4][0]);
+    const double total = p[3][0] + p[4][0];
+    const double acc = 2.0 * (m2.v - m1.v) / total;
+    const double alpha = 2.0 * (m2.omega - m1.omega) / total;
+    const Hinge ha = BoundToInterval(acc, -a_max_, a_max_, eps_);
+    const Hinge hw = BoundToInterval(alpha, -alpha_max_, alpha_max_, eps_);
+    r[0] = sa_ * ha.value;
+    r[1] = sw_ * hw.value;
+    if (!j) return true;
+    const double ca = sa_ * ha.slope * 2.0 / total, cw = sw_ * hw.slope * 2.0 / total;
+    // Pose a: only segment 1. Pose b: end of 1, start of 2. Pose c: only segment 2.
+    for (int c = 0; c < 3; ++c) {
+      if (j[0]) {
+        j[0][c] = -ca * m1.dv[c];
+        j[0][3 + c] = -cw * m1.domega[c];
+      }
+      if (j[1]) {
+        j[1][c] = ca * (m2.dv[c] - m1.dv[3 + c]);
+        j[1][3 + c] = cw * (m2.domega[c] - m1.domega[3 + c]);
+      }
+      if (j[2]) {
+        j[2][c] = ca * m2.dv[3 + c];
+        j[2][3 + c] = cw * m2.domega[3 + c];
+      }
+    }
+    // d acc / d dt_1 = -2 dv1/ddt1 / T - acc / T, d acc / d dt_2 = 2 dv2/ddt2 / T - acc / T.
+    if (j[3]) {
+      j[3][0] = sa_ * ha.slope * (-2.0 * m1.dv[6] - acc) / total;
+      j[3][1] = sw_ * hw.slope * (-2.0 * m1.domega[6] - alpha) / total;
+    }
+    if (j[4]) {
+      j[4][0] = sa_ * ha.slope * (2.0 * m2.dv[6] - acc) / total;
+      j[4][1] = sw_ * hw.slope * (2.0 * m2.domega[6] - alpha) / total;
+    }
+    return true;
+  }
+
+ private:
+  double sa_, sw_, a_max_, alpha_max_, eps_;
+};
+
+/// Acceleration of the first segment from the robot's velocity (at_start = true:
+/// a = 2 (v - v_start) / dt) or of the last segment to the goal velocity (a = 2 (v_goal - v) /
+/// dt). A segment's speed is its mean speed, reached at its middle, dt/2 after the start (or
+/// before the goal), hence the factor 2 — TEB divides by dt, which lets the band leave and reach
+/// standstill at twice the acceleration limit (docs/teb.md). The velocities are read from the
+/// context. Blocks: pose a, pose b, dt.
+class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
+ public:
+  BoundaryAccelerationCost(bool at_start, const CostContext* context, double weight_a, double weight_alpha,
+                           double max_accel, double max_alpha, double epsilon)
+      : at_start_(at_start), ctx_(context), sa_(std::sqrt(weight_a)), sw_(std::sqrt(weight_alpha)),
+        a_max_(max_accel), alpha_max_(max_alpha), eps_(epsilon) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double dt = p[2][0];
+    const SegmentMotion m = ComputeSegmentMotion(p[0], p[1], dt);
+    const double factor = at_start_ ? 2.0 : -2.0;
+    const double v_ref = at_start_ ? ctx_->start_v : ctx_->goal_v;
+    const double w_ref = at_start_ ? ctx_->start_omega : ctx_->goal_omega;
+    const double acc = factor * (m.v - v_ref) / dt;
+    const double alpha = factor * (m.omega - w_ref) / dt;
+    const Hinge ha = BoundToInterval(acc, -a_max_, a_max_, eps_);
+    const Hinge hw = BoundToInterval(alpha, -alpha_max_, alpha_max_, eps_);
+    r[0] = sa_ * ha.value;
+    r[1] = sw_ * hw.value;
+    if (!j) return true;
+    const double ca = sa_ * ha.slope * factor / dt, cw = sw_ * hw.slope * factor / dt;
+    for (int blk = 0; blk < 2; ++blk) {
+      if (!j[blk]) continue;
+      for (int c = 0; c < 3; ++c) {
+        j[blk][c] = ca * m.dv[3 * blk + c];
+        j[blk][3 + c] = cw * m.domega[3 * blk + c];
+      }
+    }
+    if (j[2]) {
+      j[2][0] = sa_ * ha.slope * (factor * m.dv[6] - acc) / dt;
+      j[2][1] = sw_ * hw.slope * (factor * m.domega[6] - alpha) / dt;
+    }
+    return true;
+  }
+
+ private:
+  bool at_start_;
+  const CostContext* ctx_;
+  double sa_, sw_, a_max_, alpha_max_, eps_;
+};
+
+/// Car-like kinematics (TEB EdgeKinematicsCarlike): r_0 = sqrt(w_nh) ((cos θa + cos θb) dy -
+/// (sin θa + sin θb) dx), zero when both poses lie on a common arc; r_1 = sqrt(w_r) max(0,
+/// rho_min - rho), rho = |d| / (2 |sin(Δθ/2)|) the radius of that arc (TEB's exact-arc-length
+/// radius), metres. The radius error is scale-free: a short segment (a cusp) that turns too
+/// sharply costs as much as a long one. Inactive (0) when |sin(Δθ/2)| < 1e-9 (straight).
+/// Blocks: pose a, pose b.
+class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
+ public:
+  KinematicsCost(double weight_nh, double weight_radius, double min_turning_radius)
+      : snh_(std::sqrt(weight_nh)), sr_(std::sqrt(weight_radius)), rho_min_(min_turning_radius) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double* a = p[0];
+    const double* b = p[1];
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double ca = std::cos(a[2]), sa = std::sin(a[2]), cb = std::cos(b[2]), sb = std::sin(b[2]);
+    r[0] = snh_ * ((ca + cb) * dy - (sa + sb) * dx);
+    const double dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
+    const double half = 0.5 * AngleDiff(b[2], a[2]);
+    const double s_half = std::abs(std::sin(half));
+    const double rho = s_half > 1e-9 ? dist / (2.0 * s_half) : rho_min_;
+    const bool active = s_half > 1e-9 && rho < rho_min_;
+    r[1] = active ? sr_ * (rho_min_ - rho) : 0.0;
+    if (!j) return true;
+    // d rho / d dist = 1 / (2 |s|); d rho / d Δθ = -rho cot(Δθ/2) / 2 (the sign of Δθ cancels).
+    const double drho_ddist = active ? 1.0 / (2.0 * s_half) : 0.0;
+    const double drho_dtheta = active ? -0.5 * rho * std::cos(half) / std::sin(half) : 0.0;
+    const double kd = -sr_ * drho_ddist / dist;  // d r_1 / d dx = kd * dx
+    const double kt = -sr_ * drho_dtheta;        // d r_1 / d Δθ
+    if (j[0]) {
+      j[0][0] = snh_ * (sa + sb);
+      j[0][1] = -snh_ * (ca + cb);
+      j[0][2] = snh_ * (-sa * dy - ca * dx);
+      j[0][3] = -kd * dx;
+      j[0][4] = -kd * dy;
+      j[0][5] = -kt;
+    }
+    if (j[1]) {
+      j[1][0] = -snh_ * (sa + sb);
+      j[1][1] = snh_ * (ca + cb);
+      j[1][2] = snh_ * (-sb * dy - cb * dx);
+      j[1][3] = kd * dx;
+      j[1][4] = kd * dy;
+      j[1][5] = kt;
+    }
+    return true;
+  }
+
+ private:
+  double snh_, sr_, rho_min_;
+};
+
+/// Forward drive only (used when reversing is forbidden): r = sqrt(w) max(0, -u / |d|_s) with
+/// u = d . heading_a the motion along the heading and |d|_s = sqrt(|d|^2 + c^2), c = 1 cm: the
+/// cosine between motion and heading, so that short (bunched) segments cannot reverse cheaply.
+/// Blocks: pose a, pose b.
+class ForwardDriveCost final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  explicit ForwardDriveCost(double weight) : sw_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double* a = p[0];
+    const double* b = p[1];
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double ca = std::cos(a[2]), sa = std::sin(a[2]);
+    const double u = dx * ca + dy * sa;
+    const double ds = std::sqrt(dx * dx + dy * dy + kForwardScale * kForwardScale);
+    const bool active = u < 0.0;
+    r[0] = active ? -sw_ * u / ds : 0.0;
+    if (!j) return true;
+    // d(-u/ds)/dq = -(du/dq ds - u dds/dq) / ds^2, dds/d(dx) = dx / ds.
+    const double k1 = active ? -sw_ / ds : 0.0;                 // times du/dq
+    const double k2 = active ? sw_ * u / (ds * ds * ds) : 0.0;  // times d(dx or dy) component
+    if (j[0]) {
+      j[0][0] = k1 * (-ca) + k2 * (-dx);
+      j[0][1] = k1 * (-sa) + k2 * (-dy);
+      j[0][2] = k1 * (-dx * sa + dy * ca);
+    }
+    if (j[1]) {
+      j[1][0] = k1 * ca + k2 * dx;
+      j[1][1] = k1 * sa + k2 * dy;
+      j[1][2] = 0.0;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr double kForwardScale = 0.01;
+  double sw_;
+};
+
+/// Writes the two obstacle residuals of one circle with clearance d (circle surface to the
+/// nearest obstacle) and returns their slopes d r / d d.
+inline void ObstacleResiduals(double d, double sqrt_w_obs, double sqrt_w_infl, double min_dist, double infl_dist,
+                              double eps, double* r, double* slope) {
+  const Hinge h0 = BoundFromBelow(d, min_dist, eps);
+  const Hinge h1 = BoundFromBelow(d, infl_dist, 0.0);
+  r[0] = sqrt_w_obs * h0.value;
+  r[1] = sqrt_w_infl * h1.value;
+  slope[0] = sqrt_w_obs * h0.slope;
+  slope[1] = sqrt_w_infl * h1.slope;
+}
+
+/// Obstacle clearance of the footprint's covering circles at one pose (TEB EdgeObstacle plus
+/// EdgeInflatedObstacle): for circle k at offset o_k along the heading with radius r_k, the
+/// clearance is d_k = F(x + o_k cos θ, y + o_k sin θ) - r_k with F the clearance field, and
+/// r_{2k} = sqrt(w_obs * scale) max(0, min_dist + eps - d_k), r_{2k+1} = sqrt(w_infl)
+/// max(0, infl_dist - d_k). Block: the pose.
+class ObstacleCost final : public ceres::CostFunction {
+ public:
+  ObstacleCost(const CostContext* context, std::vector<Circle> circles, double weight_obstacle,
+               double weight_inflation, double min_dist, double infl_dist, double epsilon)
+      : ctx_(context), circles_(std::move(circles)), w_obs_(weight_obstacle), sqrt_w_infl_(std::sqrt(weight_inflation)),
+        min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
+    set_num_residuals(2 * static_cast<int>(circles_.size()));
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double* s = p[0];
+    const double c = std::cos(s[2]), sn = std::sin(s[2]);
+    const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
+    Eigen::Vector2d grad;
+    for (std::size_t k = 0; k < circles_.size(); ++k) {
+      const double o = circles_[k].center_m.x();
+      const double px = s[0] + o * c, py = s[1] + o * sn;
+      const double d = ctx_->clearance->Evaluate(px, py, &grad) - circles_[k].radius_m;
+      double slope[2];
+      ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + 2 * k, slope);
+      if (j && j[0]) {
+        const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
+        for (int q = 0; q < 2; ++q) {
+          double* row = j[0] + 3 * (2 * k + static_cast<std::size_t>(q));
+          row[0] = slope[q] * grad.x();
+          row[1] = slope[q] * grad.y();
+          row[2] = slope[q] * dd_dtheta;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  const CostContext* ctx_;
+  std::vector<Circle> circles_;
+  double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+};
+
+/// The same clearance residuals at `samples` poses interpolated between two consecutive poses
+/// (fractions t = 1/(samples+1), ..., samples/(samples+1); position linear, heading
+/// θ_a + t Δθ), so that a segment cannot cut through an obstacle between its poses.
+/// Blocks: pose a, pose b.
+class SegmentObstacleCost final : public ceres::CostFunction {
+ public:
+  SegmentObstacleCost(const CostContext* context, std::vector<Circle> circles, int samples, double weight_obstacle,
+                      double weight_inflation, double min_dist, double infl_dist, double epsilon)
+      : ctx_(context), circles_(std::move(circles)), samples_(samples), w_obs_(weight_obstacle),
+        sqrt_w_infl_(std::sqrt(weight_inflation)), min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
+    set_num_residuals(2 * static_cast<int>(circles_.size()) * samples_);
+    mutable_parameter_block_sizes()->push_back(3);
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double* a = p[0];
+    const double* b = p[1];
+    const double dtheta = AngleDiff(b[2], a[2]);
+    const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
+    const std::size_t nc = circles_.size();
+    Eigen::Vector2d grad;
+    for (int i = 0; i < samples_; ++i) {
+      const double t = static_cast<double>(i + 1) / (samples_ + 1);
+      const double theta = a[2] + t * dtheta;
+      const double c = std::cos(theta), sn = std::sin(theta);
+      const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
+      for (std::size_t k = 0; k < nc; ++k) {
+        const double o = circles_[k].center_m.x();
+        const double d = ctx_->clearance->Evaluate(x + o * c, y + o * sn, &grad) - circles_[k].radius_m;
+        const std::size_t row0 = 2 * (static_cast<std::size_t>(i) * nc + k);
+        double slope[2];
+        ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + row0, slope);
+        if (!j) continue;
+        const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
+        for (int q = 0; q < 2; ++q) {
+          const std::size_t row = row0 + static_cast<std::size_t>(q);
+          if (j[0]) {
+            j[0][3 * row + 0] = slope[q] * (1.0 - t) * grad.x();
+            j[0][3 * row + 1] = slope[q] * (1.0 - t) * grad.y();
+            j[0][3 * row + 2] = slope[q] * (1.0 - t) * dd_dtheta;
+          }
+          if (j[1]) {
+            j[1][3 * row + 0] = slope[q] * t * grad.x();
+            j[1][3 * row + 1] = slope[q] * t * grad.y();
+            j[1][3 * row + 2] = slope[q] * t * dd_dtheta;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  const CostContext* ctx_;
+  std::vector<Circle> circles_;
+  int samples_;
+  double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+};
+
+/// Attraction to a via-point: r = sqrt(w) (x - x_v, y - y_v). Block: the pose.
+class ViaPointCost final : public ceres::SizedCostFunction<2, 3> {
+ public:
+  ViaPointCost(double weight, double x_m, double y_m) : sw_(std::sqrt(weight)), x_(x_m), y_(y_m) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    r[0] = sw_ * (p[0][0] - x_);
+    r[1] = sw_ * (p[0][1] - y_);
+    if (j && j[0]) {
+      j[0][0] = sw_;
+      j[0][1] = 0.0;
+      j[0][2] = 0.0;
+      j[0][3] = 0.0;
+      j[0][4] = sw_;
+      j[0][5] = 0.0;
+    }
+    return true;
+  }
+
+ private:
+  double sw_, x_, y_;
+};
+
+/// Shortest path: r = sqrt(w) |d|. Blocks: pose a, pose b.
+class ShortestPathCost final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  explicit ShortestPathCost(double weight) : sw_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double dx = p[1][0] - p[0][0], dy = p[1][1] - p[0][1];
+    const double dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
+    r[0] = sw_ * dist;
+    if (!j) return true;
+    if (j[0]) {
+      j[0][0] = -sw_ * dx / dist;
+      j[0][1] = -sw_ * dy / dist;
+      j[0][2] = 0.0;
+    }
+    if (j[1]) {
+      j[1][0] = sw_ * dx / dist;
+      j[1][1] = sw_ * dy / dist;
+      j[1][2] = 0.0;
+    }
+    return true;
+  }
+
+ private:
+  double sw_;
+};
+
+}  // namespace teb_internal
+}  // namespace rteb

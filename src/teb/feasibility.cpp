@@ -1,0 +1,101 @@
+#include "rteb/teb/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rteb/core/angle.hpp"
+#include "rteb/core/collision.hpp"
+
+namespace rteb {
+namespace {
+
+// Absolute slack on the speed limits (m/s), so that a forbidden reverse gear tolerates
+// numerical noise but no real backward motion.
+constexpr double kSpeedSlackMps = 0.01;
+
+FeasibilityReport Fail(FeasibilityStatus status, int segment, const std::string& why, FeasibilityReport r) {
+  r.status = status;
+  r.segment = segment;
+  r.why = why;
+  return r;
+}
+
+}  // namespace
+
+FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const OccupancyGrid& grid, const TebOptions& o) {
+  FeasibilityReport report;
+  const FeasibilityOptions& f = o.feasibility;
+  if (band.PoseCount() < 2) return Fail(FeasibilityStatus::kInvalidInput, -1, "the band has fewer than 2 poses", report);
+  if (grid.empty()) return Fail(FeasibilityStatus::kInvalidInput, -1, "the grid is empty", report);
+  for (int i = 0; i < band.PoseCount(); ++i) {
+    const auto& p = band.pose_state(i);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      return Fail(FeasibilityStatus::kNonFinite, std::min(i, band.SegmentCount() - 1),
+                  "pose " + std::to_string(i) + " is not finite", report);
+  }
+  for (int i = 0; i < band.SegmentCount(); ++i) {
+    if (!std::isfinite(band.dt(i)))
+      return Fail(FeasibilityStatus::kNonFinite, i, "time interval " + std::to_string(i) + " is not finite", report);
+    if (!(band.dt(i) > 0.0))
+      return Fail(FeasibilityStatus::kNonPositiveTime, i, "time interval " + std::to_string(i) + " is <= 0", report);
+  }
+
+  // The checked part: poses 0..last.
+  int last = std::min(band.PoseCount() - 1, f.check_poses - 1);
+  if (f.lookahead_m > 0.0) {
+    double length = 0.0;
+    for (int i = 0; i < last; ++i) length += band.SegmentLength(i);
+    while (last < band.PoseCount() - 1 && length < f.lookahead_m) {
+      length += band.SegmentLength(last);
+      ++last;
+    }
+  }
+  report.checked_poses = last + 1;
+
+  const AckermannModel& m = o.model;
+  const double v_hi = m.max_speed_mps * (1.0 + f.velocity_tolerance) + kSpeedSlackMps;
+  const double v_lo = -m.max_reverse_speed_mps * (1.0 + f.velocity_tolerance) - kSpeedSlackMps;
+  const double rho_lo = m.MinTurningRadius() * (1.0 - f.turning_radius_tolerance);
+  for (int i = 0; i < last; ++i) {
+    const double v = band.SegmentSpeed(i);
+    if (v > v_hi || v < v_lo) {
+      std::ostringstream os;
+      os << "segment " << i << " speed " << v << " m/s outside [" << v_lo << ", " << v_hi << "]";
+      return Fail(FeasibilityStatus::kVelocityLimit, i, os.str(), report);
+    }
+    const Pose2 a = band.pose(i), b = band.pose(i + 1);
+    const double dtheta = AngleDiff(b.theta(), a.theta());
+    if (f.check_turning_radius && std::abs(dtheta) > 1e-6) {
+      const double rho = band.SegmentTurningRadius(i);
+      if (rho < rho_lo) {
+        std::ostringstream os;
+        os << "segment " << i << " turning radius " << rho << " m below " << rho_lo << " m";
+        return Fail(FeasibilityStatus::kTurningRadius, i, os.str(), report);
+      }
+    }
+    const double len = band.SegmentLength(i);
+    const int steps = std::max({1, static_cast<int>(std::ceil(len / f.interpolation_step_m)),
+                                static_cast<int>(std::ceil(std::abs(dtheta) / f.interpolation_step_rad))});
+    for (int k = 0; k < steps; ++k) {
+      const Pose2 p = InterpolatePose(a, b, static_cast<double>(k) / steps);
+      ++report.collision_checks;
+      if (FootprintCollides(grid, o.footprint, p, f.collision_policy)) {
+        std::ostringstream os;
+        os << "segment " << i << " collides at " << p;
+        return Fail(FeasibilityStatus::kCollision, i, os.str(), report);
+      }
+    }
+  }
+  ++report.collision_checks;
+  if (FootprintCollides(grid, o.footprint, band.pose(last), f.collision_policy)) {
+    std::ostringstream os;
+    os << "pose " << last << " collides at " << band.pose(last);
+    return Fail(FeasibilityStatus::kCollision, std::max(last - 1, 0), os.str(), report);
+  }
+  report.status = FeasibilityStatus::kFeasible;
+  report.why.clear();
+  return report;
+}
+
+}  // namespace rteb

@@ -1,0 +1,387 @@
+#include "rteb/teb/teb_optimizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "cost_terms.hpp"
+#include "rteb/core/angle.hpp"
+
+namespace rteb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void ApplyLinearSolver(TebLinearSolver s, ceres::Solver::Options* so) {
+  switch (s) {
+    case TebLinearSolver::kSparseNormalCholeskySuiteSparse:
+      so->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so->sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+    case TebLinearSolver::kSparseNormalCholeskyEigen:
+      so->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      break;
+    case TebLinearSolver::kSparseNormalCholeskyCxSparse:
+      so->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so->sparse_linear_algebra_library_type = ceres::CX_SPARSE;
+      break;
+    case TebLinearSolver::kDenseNormalCholesky: so->linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY; break;
+    case TebLinearSolver::kDenseQr: so->linear_solver_type = ceres::DENSE_QR; break;
+    case TebLinearSolver::kDenseSchur: so->linear_solver_type = ceres::DENSE_SCHUR; break;
+    case TebLinearSolver::kSparseSchur:
+      so->linear_solver_type = ceres::SPARSE_SCHUR;
+      so->sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+    case TebLinearSolver::kIterativeSchur:
+      so->linear_solver_type = ceres::ITERATIVE_SCHUR;
+      so->preconditioner_type = ceres::JACOBI;
+      break;
+    case TebLinearSolver::kCgnr:
+      so->linear_solver_type = ceres::CGNR;
+      so->preconditioner_type = ceres::JACOBI;
+      break;
+  }
+}
+
+bool Finite(double v) { return std::isfinite(v); }
+
+// Ceres' default initial trust-region radius, used for a cold band.
+constexpr double kInitialTrustRegionRadius = 1e4;
+
+}  // namespace
+
+std::string TebSummary::BriefReport() const {
+  std::ostringstream os;
+  os << "TEB " << ToString(status) << ": " << (message.empty() ? "ok" : message) << "; "
+     << (warm_started ? "warm" : "cold") << " start, " << poses << " poses, " << outer_iterations << " outer / "
+     << inner_iterations << " LM iterations, cost " << initial_cost << " -> " << final_cost << ", " << total_time_ms
+     << " ms (init " << init_time_ms << ", resize " << resize_time_ms << ", build " << build_time_ms << ", solve "
+     << solve_time_ms << ", check " << feasibility_time_ms << "), feasibility " << ToString(feasibility.status);
+  if (!feasibility.feasible() && feasibility.status != FeasibilityStatus::kNotChecked)
+    os << " (" << feasibility.why << ")";
+  return os.str();
+}
+
+struct TebOptimizer::Impl {
+  TebOptions options;
+  TimedElasticBand band;
+  teb_internal::CostContext context;
+  std::vector<Circle> circles;
+  std::unique_ptr<ceres::Problem> problem;
+  ceres::Solver::Options solver_options;
+  TebSummary last_summary;
+
+  // The structure the current problem was built for.
+  int built_poses = -1;
+  const double* built_pose_base = nullptr;
+  const double* built_dt_base = nullptr;
+  std::vector<int> built_via_association;
+  // Levenberg–Marquardt's trust-region radius (1 / damping) where the last solve ended: the next
+  // solve continues from it instead of restarting with an undamped Gauss–Newton step.
+  double trust_region_radius = kInitialTrustRegionRadius;
+
+  explicit Impl(const TebOptions& o) : options(o), circles(o.footprint.CoveringCircles(o.footprint_circles)) {
+    band.Reserve(o.max_samples + 1);
+    solver_options.minimizer_type = ceres::TRUST_REGION;
+    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    ApplyLinearSolver(o.linear_solver, &solver_options);
+    solver_options.max_num_iterations = o.inner_iterations;
+    solver_options.num_threads = 1;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    solver_options.function_tolerance = o.function_tolerance;
+  }
+
+  void DropProblem() {
+    problem.reset();
+    built_poses = -1;
+    built_pose_base = nullptr;
+    built_dt_base = nullptr;
+    built_via_association.clear();
+  }
+
+  // Nearest free pose (1..n-2) for each via-point.
+  std::vector<int> AssociateViaPoints(const std::vector<Eigen::Vector2d>* via) const {
+    std::vector<int> assoc;
+    if (!via || options.weight_viapoint <= 0.0 || band.PoseCount() < 3) return assoc;
+    assoc.reserve(via->size());
+    for (const Eigen::Vector2d& v : *via) {
+      int best = 1;
+      double best_d = 1e300;
+      for (int i = 1; i + 1 < band.PoseCount(); ++i) {
+        const auto& p = band.pose_state(i);
+        const double d = (p[0] - v.x()) * (p[0] - v.x()) + (p[1] - v.y()) * (p[1] - v.y());
+        if (d < best_d) {
+          best_d = d;
+          best = i;
+        }
+      }
+      assoc.push_back(best);
+    }
+    return assoc;
+  }
+
+  void Build(const std::vector<Eigen::Vector2d>* via, const std::vector<int>& via_assoc) {
+    using namespace teb_internal;  // NOLINT(build/namespaces): a .cpp file
+    const TebOptions& o = options;
+    ceres::Problem::Options po;
+    po.disable_all_safety_checks = true;
+    po.enable_fast_removal = false;
+    problem = std::make_unique<ceres::Problem>(po);
+    const int n = band.PoseCount();
+    for (int i = 0; i < n; ++i) problem->AddParameterBlock(band.mutable_pose_data(i), 3);
+    problem->SetParameterBlockConstant(band.mutable_pose_data(0));
+    problem->SetParameterBlockConstant(band.mutable_pose_data(n - 1));
+    for (int i = 0; i + 1 < n; ++i) {
+      problem->AddParameterBlock(band.mutable_dt_data(i), 1);
+      problem->SetParameterLowerBound(band.mutable_dt_data(i), 0, o.min_dt_s);
+    }
+    const AckermannModel& m = o.model;
+    const bool forbid_reverse = m.max_reverse_speed_mps <= 0.0;
+    const double eps = o.penalty_epsilon;
+    for (int i = 0; i + 1 < n; ++i) {
+      double* a = band.mutable_pose_data(i);
+      double* b = band.mutable_pose_data(i + 1);
+      double* dt = band.mutable_dt_data(i);
+      if (o.weight_optimal_time > 0.0) problem->AddResidualBlock(new TimeOptimalCost(o.weight_optimal_time), nullptr, dt);
+      problem->AddResidualBlock(new VelocityCost(o.weight_max_velocity, o.weight_max_angular_velocity,
+                                                 m.max_reverse_speed_mps, m.max_speed_mps, o.max_angular_speed_radps, eps),
+                                nullptr, a, b, dt);
+      problem->AddResidualBlock(
+          new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius()), nullptr,
+          a, b);
+      if (forbid_reverse && o.weight_kinematics_forward_drive > 0.0)
+        problem->AddResidualBlock(new ForwardDriveCost(o.weight_kinematics_forward_drive), nullptr, a, b);
+      if (o.weight_shortest_path > 0.0)
+        problem->AddResidualBlock(new ShortestPathCost(o.weight_shortest_path), nullptr, a, b);
+      if (o.obstacle_samples_per_segment > 0 && (o.weight_obstacle > 0.0 || o.weight_inflation > 0.0))
+        problem->AddResidualBlock(
+            new SegmentObstacleCost(&context, circles, o.obstacle_samples_per_segment, o.weight_obstacle,
+                                    o.weight_inflation, o.min_obstacle_dist_m, o.inflation_dist_m, eps),
+            nullptr, a, b);
+    }
+    if (o.weight_obstacle > 0.0 || o.weight_inflation > 0.0) {
+      for (int i = 1; i + 1 < n; ++i)
+        problem->AddResidualBlock(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation,
+                                                   o.min_obstacle_dist_m, o.inflation_dist_m, eps),
+                                  nullptr, band.mutable_pose_data(i));
+    }
+    if (o.weight_acceleration > 0.0 || o.weight_angular_acceleration > 0.0) {
+      for (int i = 0; i + 2 < n; ++i)
+        problem->AddResidualBlock(new AccelerationCost(o.weight_acceleration, o.weight_angular_acceleration,
+                                                       m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                                  nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
+                                  band.mutable_pose_data(i + 2), band.mutable_dt_data(i), band.mutable_dt_data(i + 1));
+      problem->AddResidualBlock(new BoundaryAccelerationCost(true, &context, o.weight_acceleration,
+                                                             o.weight_angular_acceleration, m.max_accel_mps2,
+                                                             o.max_angular_accel_radps2, eps),
+                                nullptr, band.mutable_pose_data(0), band.mutable_pose_data(1), band.mutable_dt_data(0));
+      if (!o.free_goal_velocity)
+        problem->AddResidualBlock(new BoundaryAccelerationCost(false, &context, o.weight_acceleration,
+                                                               o.weight_angular_acceleration, m.max_accel_mps2,
+                                                               o.max_angular_accel_radps2, eps),
+                                  nullptr, band.mutable_pose_data(n - 2), band.mutable_pose_data(n - 1),
+                                  band.mutable_dt_data(n - 2));
+    }
+    for (std::size_t k = 0; k < via_assoc.size(); ++k) {
+      const Eigen::Vector2d& v = (*via)[k];
+      problem->AddResidualBlock(new ViaPointCost(o.weight_viapoint, v.x(), v.y()), nullptr,
+                                band.mutable_pose_data(via_assoc[k]));
+    }
+    built_poses = n;
+    built_pose_base = band.pose_state(0).data();
+    built_dt_base = band.mutable_dt_data(0);
+    built_via_association = via_assoc;
+  }
+
+  std::string ValidateRequest(const TebRequest& r) const {
+    if (!r.clearance) return "request.clearance is null";
+    if (!r.grid) return "request.grid is null";
+    if (r.grid->empty()) return "request.grid is empty";
+    if (!r.start.IsFinite()) return "request.start is not finite";
+    if (!r.goal.IsFinite()) return "request.goal is not finite";
+    if (!Finite(r.start_v_mps) || !Finite(r.start_omega_radps)) return "request.start velocity is not finite";
+    if (!Finite(r.goal_v_mps) || !Finite(r.goal_omega_radps)) return "request.goal velocity is not finite";
+    if (!r.grid->ContainsWorld(r.start.position())) return "request.start lies outside the map";
+    if (!r.grid->ContainsWorld(r.goal.position())) return "request.goal lies outside the map";
+    if (r.initial_path) {
+      if (r.initial_path->empty()) return "request.initial_path is empty";
+      for (std::size_t i = 0; i < r.initial_path->size(); ++i) {
+        const Pose2& p = r.initial_path->poses[i].pose;
+        if (!p.IsFinite()) return "request.initial_path pose " + std::to_string(i) + " is not finite";
+        if (!r.grid->ContainsWorld(p.position()))
+          return "request.initial_path pose " + std::to_string(i) + " lies outside the map";
+      }
+    }
+    if (r.via_points) {
+      for (std::size_t i = 0; i < r.via_points->size(); ++i)
+        if (!(*r.via_points)[i].allFinite()) return "request.via_points[" + std::to_string(i) + "] is not finite";
+    }
+    return std::string();
+  }
+};
+
+TebOptimizer::TebOptimizer(const TebOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("TebOptimizer: " + why);
+  impl_ = std::make_unique<Impl>(options);
+}
+
+TebOptimizer::~TebOptimizer() = default;
+TebOptimizer::TebOptimizer(TebOptimizer&&) noexcept = default;
+TebOptimizer& TebOptimizer::operator=(TebOptimizer&&) noexcept = default;
+
+const TimedElasticBand& TebOptimizer::band() const { return impl_->band; }
+const TebOptions& TebOptimizer::options() const { return impl_->options; }
+const TebSummary& TebOptimizer::last_summary() const { return impl_->last_summary; }
+
+void TebOptimizer::Reset() {
+  impl_->DropProblem();
+  impl_->band.Clear();
+  impl_->last_summary = TebSummary();
+}
+
+TebCommand TebOptimizer::Command() const {
+  const TebSummary& s = impl_->last_summary;
+  if (!s.IsSolutionUsable()) return StopCommand(std::string("no usable band: ") + ToString(s.status) + ": " + s.message);
+  return ExtractCommand(impl_->band, impl_->options.model);
+}
+
+TebSummary TebOptimizer::Optimize(const TebRequest& request) {
+  Impl& im = *impl_;
+  const TebOptions& o = im.options;
+  TebSummary summary;
+  const Clock::time_point t_start = Clock::now();
+
+  const std::string invalid = im.ValidateRequest(request);
+  if (!invalid.empty()) {
+    summary.status = TebStatus::kInvalidInput;
+    summary.message = invalid;
+    summary.total_time_ms = MsSince(t_start);
+    im.last_summary = summary;
+    return summary;
+  }
+
+  // Warm start or (re)initialisation.
+  TimedElasticBand& band = im.band;
+  bool reinit = request.force_reinit || request.initial_path != nullptr || band.PoseCount() < 2;
+  if (!reinit) {
+    const Pose2 old_goal = band.goal();
+    reinit = Distance(old_goal, request.goal) > o.reinit_goal_distance_m ||
+             std::abs(AngleDiff(request.goal.theta(), old_goal.theta())) > o.reinit_goal_angle_rad;
+  }
+  if (!reinit) {
+    summary.pruned_poses = band.PruneAndReanchor(request.start, o.prune_lookahead_poses, o.min_samples);
+    // The robot far from the kept band (it was not followed): start over.
+    if (band.PoseCount() > 1 && Distance(request.start, band.pose(1)) > o.reinit_goal_distance_m + band.SegmentLength(0))
+      reinit = true;
+  }
+  if (reinit) {
+    if (request.initial_path) {
+      const Status st = band.InitFromPath(request.start, request.goal, *request.initial_path, o);
+      if (!st.ok()) {
+        summary.status = TebStatus::kInvalidInput;
+        summary.message = st.message();
+        summary.total_time_ms = MsSince(t_start);
+        im.last_summary = summary;
+        return summary;
+      }
+    } else {
+      band.InitStraightLine(request.start, request.goal, o);
+    }
+    im.trust_region_radius = kInitialTrustRegionRadius;
+    summary.pruned_poses = 0;
+  } else {
+    band.SetGoal(request.goal);
+    summary.warm_started = true;
+  }
+  im.context.clearance = request.clearance;
+  im.context.start_v = request.start_v_mps;
+  im.context.start_omega = request.start_omega_radps;
+  im.context.goal_v = request.goal_v_mps;
+  im.context.goal_omega = request.goal_omega_radps;
+  summary.init_time_ms = MsSince(t_start);
+
+  // The obstacle weight grows by weight_adapt_factor per outer iteration (TEB). A warm band
+  // already sits at the last cycle's final weight, so it keeps that weight instead of restarting
+  // at weight_obstacle, which would pull it back towards the obstacles every cycle.
+  const double final_scale = std::pow(o.weight_adapt_factor, o.outer_iterations - 1);
+  double weight_scale = summary.warm_started ? final_scale : 1.0;
+  bool converged_at_final_weight = false;
+  for (int outer = 0; outer < o.outer_iterations; ++outer) {
+    Clock::time_point t = Clock::now();
+    const int changes =
+        o.auto_resize ? band.AutoResize(o.dt_ref_s, o.dt_hysteresis_s, o.min_samples, o.max_samples) : 0;
+    summary.resize_changes += changes;
+    summary.resize_time_ms += MsSince(t);
+    if (converged_at_final_weight && changes == 0) break;
+
+    t = Clock::now();
+    const std::vector<int> via_assoc = im.AssociateViaPoints(request.via_points);
+    const bool same = im.problem && im.built_poses == band.PoseCount() &&
+                      im.built_pose_base == band.pose_state(0).data() && im.built_dt_base == band.mutable_dt_data(0) &&
+                      via_assoc == im.built_via_association;
+    if (!same) {
+      im.Build(request.via_points, via_assoc);
+      ++summary.problem_builds;
+    }
+    summary.build_time_ms += MsSince(t);
+
+    t = Clock::now();
+    im.context.obstacle_weight_scale = weight_scale;
+    im.solver_options.initial_trust_region_radius =
+        std::clamp(im.trust_region_radius, im.solver_options.min_trust_region_radius * 10.0, kInitialTrustRegionRadius);
+    ceres::Solver::Summary cs;
+    ceres::Solve(im.solver_options, im.problem.get(), &cs);
+    summary.solve_time_ms += MsSince(t);
+    ++summary.outer_iterations;
+    // Ceres lists the initial evaluation as iteration 0.
+    summary.inner_iterations += std::max(0, static_cast<int>(cs.iterations.size()) - 1);
+    if (!cs.iterations.empty()) im.trust_region_radius = cs.iterations.back().trust_region_radius;
+    if (outer == 0) summary.initial_cost = cs.initial_cost;
+    summary.final_cost = cs.final_cost;
+    if (cs.termination_type == ceres::FAILURE || !band.IsFinite()) {
+      summary.status = TebStatus::kSolverFailure;
+      summary.message = band.IsFinite() ? "Ceres failed: " + cs.message : "the band became non-finite";
+      summary.poses = band.PoseCount();
+      summary.total_time_ms = MsSince(t_start);
+      // A broken band must not be warm-started from.
+      band.Clear();
+      im.DropProblem();
+      im.last_summary = summary;
+      return summary;
+    }
+    band.WrapHeadings();
+    // Converged with a weight that will not change: the next outer iteration would solve the
+    // same problem again, unless the auto-resize changes the band.
+    converged_at_final_weight = cs.termination_type == ceres::CONVERGENCE && weight_scale >= final_scale;
+    weight_scale = std::min(weight_scale * o.weight_adapt_factor, final_scale);
+  }
+  summary.poses = band.PoseCount();
+
+  if (o.check_feasibility) {
+    const Clock::time_point t = Clock::now();
+    summary.feasibility = CheckFeasibility(band, *request.grid, o);
+    summary.feasibility_time_ms = MsSince(t);
+    summary.status = summary.feasibility.feasible() ? TebStatus::kFeasible : TebStatus::kInfeasible;
+    summary.message = summary.feasibility.feasible() ? std::string() : summary.feasibility.why;
+  } else {
+    summary.status = TebStatus::kOptimized;
+    summary.message.clear();
+  }
+  summary.total_time_ms = MsSince(t_start);
+  im.last_summary = summary;
+  return summary;
+}
+
+}  // namespace rteb

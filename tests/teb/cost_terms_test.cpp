@@ -1,0 +1,258 @@
+// Every cost term's analytic Jacobian against central differences, on random configurations
+// where its hinges are active and where they are not.
+#include "cost_terms.hpp"
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teb_scenarios.hpp"
+
+namespace rteb {
+namespace teb_internal {
+namespace {
+
+using Blocks = std::vector<std::vector<double>>;
+
+// Evaluates f at `blocks`; returns the residuals and, when `jac` is not null, the Jacobians.
+std::vector<double> Eval(const ceres::CostFunction& f, const Blocks& blocks, Blocks* jac) {
+  std::vector<const double*> ptrs;
+  for (const auto& b : blocks) ptrs.push_back(b.data());
+  std::vector<double> r(static_cast<std::size_t>(f.num_residuals()));
+  std::vector<double*> jptrs;
+  if (jac) {
+    jac->clear();
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      jac->emplace_back(blocks[k].size() * r.size(), 0.0);
+    }
+    for (auto& j : *jac) jptrs.push_back(j.data());
+  }
+  EXPECT_TRUE(f.Evaluate(ptrs.data(), r.data(), jac ? jptrs.data() : nullptr));
+  return r;
+}
+
+// Compares the analytic Jacobian with central differences; counts residuals that were non-zero.
+void CheckJacobian(const ceres::CostFunction& f, const Blocks& blocks, std::vector<int>* active) {
+  Blocks jac;
+  const std::vector<double> r = Eval(f, blocks, &jac);
+  EXPECT_EQ(r, Eval(f, blocks, nullptr)) << "residuals differ with and without Jacobians";
+  active->resize(r.size(), 0);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(r[i]));
+    if (r[i] != 0.0) ++(*active)[i];
+  }
+  constexpr double h = 1e-6;
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    const std::size_t size = blocks[k].size();
+    for (std::size_t c = 0; c < size; ++c) {
+      Blocks plus = blocks, minus = blocks;
+      plus[k][c] += h;
+      minus[k][c] -= h;
+      const std::vector<double> rp = Eval(f, plus, nullptr), rm = Eval(f, minus, nullptr);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double numeric = (rp[i] - rm[i]) / (2.0 * h);
+        const double analytic = jac[k][i * size + c];
+        EXPECT_NEAR(analytic, numeric, 1e-4 * std::max(1.0, std::abs(numeric)))
+            << "block " << k << " column " << c << " residual " << i;
+      }
+    }
+  }
+  // A null block (a constant parameter block in Ceres) must not be written and must not change
+  // the other blocks.
+  std::vector<const double*> ptrs;
+  for (const auto& b : blocks) ptrs.push_back(b.data());
+  Blocks jac2;
+  for (std::size_t k = 0; k < blocks.size(); ++k) jac2.emplace_back(blocks[k].size() * r.size(), 0.0);
+  std::vector<double*> jptrs;
+  for (auto& j : jac2) jptrs.push_back(j.data());
+  jptrs[0] = nullptr;
+  std::vector<double> r2(r.size());
+  ASSERT_TRUE(f.Evaluate(ptrs.data(), r2.data(), jptrs.data()));
+  for (std::size_t k = 1; k < blocks.size(); ++k) EXPECT_EQ(jac2[k], jac[k]);
+}
+
+class CostTermsTest : public ::testing::Test {
+ protected:
+  std::vector<double> RandomPose(double extent = 1.0) {
+    std::uniform_real_distribution<double> u(-extent, extent), t(-3.0, 3.0);
+    return {u(rng_), u(rng_), t(rng_)};
+  }
+  // A pose about `step` metres from `a`, heading near a's, so that segments look like bands.
+  std::vector<double> NextPose(const std::vector<double>& a, double step) {
+    std::uniform_real_distribution<double> s(-step, 2.0 * step), lat(-0.3 * step, 0.3 * step), dth(-0.8, 0.8);
+    const double along = s(rng_), side = lat(rng_);
+    return {a[0] + along * std::cos(a[2]) - side * std::sin(a[2]), a[1] + along * std::sin(a[2]) + side * std::cos(a[2]),
+            a[2] + dth(rng_)};
+  }
+  std::vector<double> RandomDt() {
+    std::uniform_real_distribution<double> u(0.05, 0.8);
+    return {u(rng_)};
+  }
+  static void ExpectAllActiveSometimes(const std::vector<int>& active) {
+    for (std::size_t i = 0; i < active.size(); ++i) EXPECT_GT(active[i], 0) << "residual " << i << " never active";
+  }
+  std::mt19937 rng_{1234};
+};
+
+TEST_F(CostTermsTest, TimeOptimal) {
+  TimeOptimalCost f(2.0);
+  std::vector<int> active;
+  for (int i = 0; i < 20; ++i) CheckJacobian(f, {RandomDt()}, &active);
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, Velocity) {
+  VelocityCost f(2.0, 1.0, 0.8, 1.5, 0.3, 0.05);
+  std::vector<int> active;
+  for (int i = 0; i < 300; ++i) {
+    const auto a = RandomPose();
+    CheckJacobian(f, {a, NextPose(a, 0.4), RandomDt()}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, VelocityNoReverse) {
+  VelocityCost f(2.0, 1.0, 0.0, 1.5, 0.3, 0.05);
+  std::vector<int> active;
+  for (int i = 0; i < 200; ++i) {
+    const auto a = RandomPose();
+    CheckJacobian(f, {a, NextPose(a, 0.4), RandomDt()}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, Acceleration) {
+  AccelerationCost f(1.0, 1.0, 1.0, 0.5, 0.05);
+  std::vector<int> active;
+  for (int i = 0; i < 300; ++i) {
+    const auto a = RandomPose();
+    const auto b = NextPose(a, 0.4);
+    CheckJacobian(f, {a, b, NextPose(b, 0.4), RandomDt(), RandomDt()}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, BoundaryAcceleration) {
+  CostContext ctx;
+  ctx.start_v = 0.7;
+  ctx.start_omega = -0.1;
+  ctx.goal_v = -0.2;
+  ctx.goal_omega = 0.05;
+  for (bool at_start : {true, false}) {
+    BoundaryAccelerationCost f(at_start, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05);
+    std::vector<int> active;
+    for (int i = 0; i < 200; ++i) {
+      const auto a = RandomPose();
+      CheckJacobian(f, {a, NextPose(a, 0.4), RandomDt()}, &active);
+    }
+    ExpectAllActiveSometimes(active);
+  }
+}
+
+TEST_F(CostTermsTest, Kinematics) {
+  KinematicsCost f(1000.0, 10.0, 1.7);
+  std::vector<int> active;
+  for (int i = 0; i < 300; ++i) {
+    const auto a = RandomPose();
+    CheckJacobian(f, {a, NextPose(a, 0.4)}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, KinematicsZeroOnCommonArc) {
+  // Two poses on a circle of radius 2 m, tangent to it: no non-holonomic error, and no turning
+  // radius error above rho_min = 1.7 m; below (rho_min = 2.5 m) the error is 2.5 - 2 m.
+  const double radius = 2.0, angle = 0.4;
+  const std::vector<double> a = {0.0, 0.0, 0.0};
+  const std::vector<double> b = {radius * std::sin(angle), radius * (1.0 - std::cos(angle)), angle};
+  const auto r = Eval(KinematicsCost(1.0, 1.0, 1.7), {a, b}, nullptr);
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_EQ(r[1], 0.0);
+  const auto r2 = Eval(KinematicsCost(1.0, 1.0, 2.5), {a, b}, nullptr);
+  EXPECT_NEAR(r2[1], 2.5 - radius, 1e-9);
+}
+
+TEST_F(CostTermsTest, ForwardDrive) {
+  ForwardDriveCost f(1000.0);
+  std::vector<int> active;
+  for (int i = 0; i < 200; ++i) {
+    const auto a = RandomPose();
+    CheckJacobian(f, {a, NextPose(a, 0.4)}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, Obstacle) {
+  const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}, {Eigen::Vector2d(-1.5, 0.8), 0.6}});
+  CostContext ctx;
+  ctx.clearance = &field;
+  ctx.obstacle_weight_scale = 4.0;
+  const auto circles = Footprint::Hunter2().CoveringCircles(3);
+  ObstacleCost f(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+  EXPECT_EQ(f.num_residuals(), 6);
+  std::vector<int> active;
+  for (int i = 0; i < 300; ++i) CheckJacobian(f, {RandomPose(2.5)}, &active);
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, ObstacleValue) {
+  // One circle of radius 0.4 m at the rear axle, 0.3 m clearance: residual sqrt(50 * 2) *
+  // (0.5 + 0.05 - 0.3) and sqrt(0.1) * (0.6 - 0.3).
+  const teb_test::DiscField field({{Eigen::Vector2d(1.0, 0.0), 0.3}});
+  CostContext ctx;
+  ctx.clearance = &field;
+  ctx.obstacle_weight_scale = 2.0;
+  Circle c;
+  c.radius_m = 0.4;
+  ObstacleCost f(&ctx, {c}, 50.0, 0.1, 0.5, 0.6, 0.05);
+  const auto r = Eval(f, {{0.0, 0.0, 1.0}}, nullptr);
+  EXPECT_NEAR(r[0], std::sqrt(100.0) * 0.25, 1e-12);
+  EXPECT_NEAR(r[1], std::sqrt(0.1) * 0.3, 1e-12);
+}
+
+TEST_F(CostTermsTest, SegmentObstacle) {
+  const teb_test::DiscField field({{Eigen::Vector2d(0.3, -0.2), 0.5}, {Eigen::Vector2d(-1.2, 1.0), 0.3}});
+  CostContext ctx;
+  ctx.clearance = &field;
+  const auto circles = Footprint::Hunter2().CoveringCircles(2);
+  SegmentObstacleCost f(&ctx, circles, 2, 50.0, 0.1, 0.5, 0.6, 0.05);
+  EXPECT_EQ(f.num_residuals(), 8);
+  std::vector<int> active;
+  for (int i = 0; i < 300; ++i) {
+    const auto a = RandomPose(2.5);
+    CheckJacobian(f, {a, NextPose(a, 0.5)}, &active);
+  }
+  ExpectAllActiveSometimes(active);
+}
+
+TEST_F(CostTermsTest, ViaPointAndShortestPath) {
+  ViaPointCost via(1.0, 0.3, -0.4);
+  ShortestPathCost sp(0.5);
+  std::vector<int> active_via, active_sp;
+  for (int i = 0; i < 50; ++i) {
+    const auto a = RandomPose();
+    CheckJacobian(via, {a}, &active_via);
+    CheckJacobian(sp, {a, NextPose(a, 0.4)}, &active_sp);
+  }
+  ExpectAllActiveSometimes(active_via);
+  ExpectAllActiveSometimes(active_sp);
+}
+
+TEST(Hinge, Bounds) {
+  EXPECT_EQ(BoundToInterval(0.5, -1.0, 1.0, 0.1).value, 0.0);
+  EXPECT_NEAR(BoundToInterval(1.0, -1.0, 1.0, 0.1).value, 0.1, 1e-12);
+  EXPECT_NEAR(BoundToInterval(-1.2, -1.0, 1.0, 0.1).value, 0.3, 1e-12);
+  EXPECT_EQ(BoundToInterval(-1.2, -1.0, 1.0, 0.1).slope, -1.0);
+  // [0, hi]: the margin does not push the lower bound above zero.
+  EXPECT_EQ(BoundToInterval(0.01, 0.0, 1.5, 0.05).value, 0.0);
+  EXPECT_NEAR(BoundToInterval(-0.2, 0.0, 1.5, 0.05).value, 0.2, 1e-12);
+  EXPECT_NEAR(BoundFromBelow(0.3, 0.5, 0.05).value, 0.25, 1e-12);
+  EXPECT_EQ(BoundFromBelow(0.56, 0.5, 0.05).value, 0.0);
+}
+
+}  // namespace
+}  // namespace teb_internal
+}  // namespace rteb
