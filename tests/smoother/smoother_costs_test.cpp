@@ -1,12 +1,13 @@
-// The smoother's Ceres residuals: analytic Jacobians against numeric differentiation, and
+// The smoother's Ceres residuals: analytic Jacobians against central differences, and
 // 0.5 * sum r^2 against Smoother::Cost.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
-#include <ceres/gradient_checker.h>
-#include <ceres/manifold.h>
+#include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
 #include "analytic_worlds.hpp"
@@ -19,15 +20,38 @@ namespace {
 namespace si = smoother_internal;
 using smoother_testing::CorridorWorld;
 
-// Probes `cost` at `params` and expects the analytic and numeric Jacobians to agree.
+// Expects the analytic Jacobians of `cost` at `params` to match central differences (step 1e-6,
+// error O(h^2) ~ 1e-12 on smooth pieces; the callers keep clear of the kinks). Written out
+// rather than with ceres::GradientChecker, whose result holds Eigen matrices allocated inside
+// libceres, which the sanitizer build frees with a different Eigen allocator.
 void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::vector<double*> params) {
-  // The checker differentiates with Ridders' method; its default first step (1% of the
-  // parameter, i.e. several centimetres here) would straddle the fields' kinks.
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 1e-4;
-  ceres::GradientChecker checker(&cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(params.data(), 1e-5, &results)) << results.error_log;
+  const int m = cost.num_residuals();
+  const std::vector<std::int32_t>& sizes = cost.parameter_block_sizes();
+  std::vector<std::vector<double>> jac(sizes.size());
+  std::vector<double*> jac_ptr(sizes.size());
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    jac[k].assign(static_cast<std::size_t>(m * sizes[k]), 0.0);
+    jac_ptr[k] = jac[k].data();
+  }
+  std::vector<double> r(static_cast<std::size_t>(m)), rp(r), rm(r);
+  ASSERT_TRUE(cost.Evaluate(params.data(), r.data(), jac_ptr.data()));
+  constexpr double kStep = 1e-6;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    for (int c = 0; c < sizes[k]; ++c) {
+      const double saved = params[k][c];
+      params[k][c] = saved + kStep;
+      ASSERT_TRUE(cost.Evaluate(params.data(), rp.data(), nullptr));
+      params[k][c] = saved - kStep;
+      ASSERT_TRUE(cost.Evaluate(params.data(), rm.data(), nullptr));
+      params[k][c] = saved;
+      for (int i = 0; i < m; ++i) {
+        const double numeric = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / (2.0 * kStep);
+        const double analytic = jac[k][static_cast<std::size_t>(i * sizes[k] + c)];
+        EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
+            << "block " << k << ", coordinate " << c << ", residual " << i;
+      }
+    }
+  }
 }
 
 TEST(SmootherCosts, ObstacleJacobianMatchesNumericInBothForms) {

@@ -24,7 +24,9 @@ TEST(SmootherOnDistanceMap, ZigZagInCorridorGetsClearerAndSmoother) {
   ASSERT_TRUE(map.Build(world.grid).ok());
   const Field2D& clearance = map.DistanceField();
   const Path input = PathThrough(ZigZag(2.0, 18.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
-  const Smoother smoother(Smoother::Options(), AckermannModel::Hunter2(), Footprint::Hunter2());
+  Smoother::Options options;
+  options.max_solver_time_s = 10.0;  // never reached, even in sanitizer builds
+  const Smoother smoother(options, AckermannModel::Hunter2(), Footprint::Hunter2());
   Smoother::Summary summary;
   const Path out = smoother.Smooth(input, map.VoronoiField(), clearance, world.grid, &summary);
   ASSERT_EQ(summary.status, SmootherStatus::kSmoothed) << summary.BriefReport();

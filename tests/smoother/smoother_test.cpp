@@ -43,7 +43,15 @@ double FractionWithin(const Path& p, double bound) {
   return static_cast<double>(ok) / static_cast<double>(k.size() - 2);
 }
 
-Smoother MakeSmoother(const Smoother::Options& o = Smoother::Options()) {
+// Default options but a solver time budget that slow (sanitizer) builds never reach, so that
+// no result depends on the machine's speed.
+Smoother::Options TestOptions() {
+  Smoother::Options o;
+  o.max_solver_time_s = 10.0;
+  return o;
+}
+
+Smoother MakeSmoother(const Smoother::Options& o = TestOptions()) {
   return Smoother(o, AckermannModel::Hunter2(), Footprint::Hunter2());
 }
 
@@ -230,7 +238,7 @@ TEST(Smoother, CuspsStartAndGoalArePreserved) {
 TEST(Smoother, ResamplingGivesTheTargetSpacingAndKeepsTheEnds) {
   OpenWorld world;
   const Path input = PathThrough(ZigZag(0.0, 12.0, 1.0, 0.0, 0.5, 4.0), Direction::kForward);
-  Smoother::Options o;
+  Smoother::Options o = TestOptions();
   o.resample_spacing_m = 0.2;
   Smoother::Summary summary;
   const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
@@ -340,6 +348,21 @@ TEST(Smoother, PathWithoutFreePointsIsUnchanged) {
   EXPECT_EQ(out.poses[1].pose, p.poses[1].pose);
 }
 
+// Whatever the time budget cuts off, the guards still hold.
+TEST(Smoother, TinyTimeBudgetStillGivesAUsablePath) {
+  CorridorWorld world;
+  const Path input = PathThrough(ZigZag(2.0, 18.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
+  Smoother::Options o = TestOptions();
+  o.max_solver_time_s = 1e-6;
+  Smoother::Summary summary;
+  const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
+  EXPECT_TRUE(summary.status == SmootherStatus::kSmoothed || summary.status == SmootherStatus::kUnchanged)
+      << summary.BriefReport();
+  EXPECT_TRUE(summary.IsSolutionUsable());
+  EXPECT_GE(MinClearance(out, world.clearance), MinClearance(input, world.clearance));
+  EXPECT_LE(summary.final_cost.total(), summary.initial_cost.total());
+}
+
 // J is flat along gentle bends, so the solvers may stop at slightly different points; they must
 // agree on the cost and each give a path that passes the checks.
 TEST(Smoother, EveryLinearSolverReachesTheSameCost) {
@@ -348,7 +371,7 @@ TEST(Smoother, EveryLinearSolverReachesTheSameCost) {
   double reference = -1.0;
   for (SmootherLinearSolver s : {SmootherLinearSolver::kSparseNormalCholesky,
                                  SmootherLinearSolver::kDenseNormalCholesky, SmootherLinearSolver::kDenseQr}) {
-    Smoother::Options o;
+    Smoother::Options o = TestOptions();
     o.linear_solver = s;
     Smoother::Summary summary;
     const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
