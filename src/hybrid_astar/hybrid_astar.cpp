@@ -131,6 +131,7 @@ struct HybridAStar::Impl {
   BinTable bins;
   ObstacleHeuristic obstacle;
   std::vector<int> chain;
+  std::vector<double> ray_clearance;
 
   // Per-call state.
   const CollisionChecker* checker = nullptr;
@@ -191,6 +192,7 @@ struct HybridAStar::Impl {
         const Pose2 q = PropagateArc(Pose2(), r.curvature, r.direction * v);
         r.samples.push_back({v, q.x(), q.y(), std::cos(q.theta()), std::sin(q.theta())});
       }
+      ray_clearance.resize(std::max(ray_clearance.size(), r.samples.size()));
       r.end_sample.clear();
       for (int p : r.primitives) {
         const double len = std::abs(primitives[static_cast<std::size_t>(p)].arc_length_m);
@@ -203,18 +205,38 @@ struct HybridAStar::Impl {
 
   // Number of consecutive collision-free samples of `ray` from the node's pose, using the
   // clearance to skip samples that cannot collide.
-  int TraceRay(const Ray& ray, double x, double y, double c, double s) {
+  // `certified_m` is a free distance already known for the start pose: samples whose body
+  // points move less than that need no check. ray_clearance[i] receives a certified free
+  // distance at sample i (>= 0) for the free samples.
+  int TraceRay(const Ray& ray, double x, double y, double c, double s, double certified_m) {
     const int n = static_cast<int>(ray.samples.size());
     int i = 0;
+    double base_s = 0.0, base_d = certified_m;
+    auto certify = [&](int upto) {  // fill the clearance bound of samples [i, upto)
+      for (int k = i; k < upto; ++k)
+        ray_clearance[static_cast<std::size_t>(k)] =
+            std::max(0.0, base_d - (ray.samples[static_cast<std::size_t>(k)].s - base_s) * ray.sweep);
+    };
+    {
+      const double reach = certified_m / ray.sweep;
+      int j = 0;
+      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
+      certify(j);
+      i = j;
+    }
     while (i < n) {
       const RaySample& q = ray.samples[static_cast<std::size_t>(i)];
       const double d = checker->FreeDistance(x + c * q.dx - s * q.dy, y + s * q.dx + c * q.dy, c * q.c - s * q.sn,
                                              s * q.c + c * q.sn);
       ++checks;
       if (d < 0.0) return i;
+      base_s = q.s;
+      base_d = d;
       const double reach = q.s + d / ray.sweep;
-      ++i;
-      while (i < n && ray.samples[static_cast<std::size_t>(i)].s <= reach) ++i;
+      int j = i + 1;
+      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
+      certify(j);
+      i = j;
     }
     return n;
   }
@@ -386,7 +408,8 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   if (!bounds.Contains(start.x(), start.y())) return fail(HybridAStarStatus::kStartOutsideMap, "the start position lies outside the map");
   if (!bounds.Contains(goal.x(), goal.y())) return fail(HybridAStarStatus::kGoalOutsideMap, "the goal position lies outside the map");
   ++s.checks;
-  if (checker.FreeDistance(start) < 0.0) return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
+  const double start_clearance = checker.FreeDistance(start);
+  if (start_clearance < 0.0) return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
   ++s.checks;
   if (checker.FreeDistance(goal) < 0.0) return fail(HybridAStarStatus::kGoalInCollision, "the vehicle collides at the goal pose");
 
@@ -410,10 +433,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     n.theta = start.theta();
     n.g = 0.0;
     n.f = s.Heuristic(n.x, n.y, n.theta);
+    n.clearance = start_clearance;
     s.nodes.push_back(n);
     bool inserted;
     *s.bins.FindOrInsert(s.BinKey(n.x, n.y, n.theta), &inserted) = 0;
-    s.open.Push(s.nodes, 0);
+    s.open.Push(n.f, n.g, 0);
     result.statistics.nodes_generated = 1;
   }
 
@@ -422,11 +446,6 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   ReedsSheppPath shot;
   bool found_by_shot = false;
   while (true) {
-    if (s.open.empty()) {
-      result.status = HybridAStarStatus::kNoPath;
-      result.message = "the search space is exhausted: no path at this discretisation";
-      break;
-    }
     if (stats.expansions >= o.max_expansions) {
       result.status = HybridAStarStatus::kBudgetExhausted;
       result.message = "the expansion budget (max_expansions = " + std::to_string(o.max_expansions) + ") ran out";
@@ -445,6 +464,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
       }
     }
     const int current = s.open.Pop(s.nodes);
+    if (current < 0) {
+      result.status = HybridAStarStatus::kNoPath;
+      result.message = "the search space is exhausted: no path at this discretisation";
+      break;
+    }
     s.nodes[static_cast<std::size_t>(current)].closed = true;
     const Node node = s.nodes[static_cast<std::size_t>(current)];
     if (s.InGoalTolerance(node)) {
@@ -475,7 +499,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
 
     const double c = std::cos(node.theta), sn = std::sin(node.theta);
     for (const Ray& ray : s.rays) {
-      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn);
+      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
       for (std::size_t j = 0; j < ray.primitives.size(); ++j) {
         if (ray.end_sample[j] >= free_count) break;
         const int pi = ray.primitives[j];
@@ -501,7 +525,8 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
           existing.parent = current;
           existing.primitive = pi;
           existing.direction = static_cast<std::int8_t>(ray.direction);
-          s.open.Decreased(s.nodes, *slot);
+          existing.clearance = s.ray_clearance[static_cast<std::size_t>(ray.end_sample[j])];
+          s.open.Push(existing.f, existing.g, *slot);
           continue;
         }
         const double h = s.Heuristic(x, y, theta);
@@ -516,9 +541,10 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
         child.parent = current;
         child.primitive = pi;
         child.direction = static_cast<std::int8_t>(ray.direction);
+        child.clearance = s.ray_clearance[static_cast<std::size_t>(ray.end_sample[j])];
         *slot = static_cast<int>(s.nodes.size());
         s.nodes.push_back(child);
-        s.open.Push(s.nodes, *slot);
+        s.open.Push(child.f, child.g, *slot);
         ++stats.nodes_generated;
       }
     }
