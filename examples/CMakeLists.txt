@@ -7,3 +7,4 @@ endfunction()
 
 rteb_add_example(load_map rteb::core)
 rteb_add_example(voronoi_images rteb::voronoi)
+rteb_add_example(hal_driver rteb::hal)
