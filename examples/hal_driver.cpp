@@ -13,7 +13,9 @@
 //   hal_driver <nmea-file>     replay a recorded NMEA log (or a serial device configured with
 //                              `stty -F /dev/ttyUSB0 115200 raw`); the datum is the first fix
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -39,7 +41,8 @@ constexpr std::uint32_t kCommandId = 0x111;
 constexpr std::uint32_t kFeedbackId = 0x221;
 
 void PutInt16(std::uint8_t* p, double value) {
-  const auto v = static_cast<std::int16_t>(value);
+  // Saturate before the cast: a double outside int16's range would be undefined behaviour.
+  const auto v = static_cast<std::int16_t>(std::clamp(std::lround(value), -32768L, 32767L));
   p[0] = static_cast<std::uint8_t>(v & 0xff);
   p[1] = static_cast<std::uint8_t>((v >> 8) & 0xff);
 }

@@ -1,0 +1,1 @@
+rteb_add_benchmark(NAME rteb_hal_benchmark SOURCES hal_benchmark.cpp DEPS rteb::hal)
