@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <locale>
 #include <sstream>
 
 namespace rteb::hal {
@@ -42,6 +43,7 @@ CommandOutcome ClampCommand(const rteb::AckermannModel& model, const DriveComman
   }
   out.status = CommandStatus::kClamped;
   std::ostringstream msg;
+  msg.imbue(std::locale::classic());  // messages read the same whatever the global locale
   msg << "clamped:";
   if (out.speed_clamped) {
     msg << " speed_mps " << requested.speed_mps << " -> " << v << " (limits [" << -model.max_reverse_speed_mps

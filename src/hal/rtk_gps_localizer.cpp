@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <locale>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -19,6 +20,7 @@ double CompassToYaw(double compass_deg) { return rteb::WrapAngle(rteb::kPi / 2.0
 
 std::string Format(double value) {
   std::ostringstream s;
+  s.imbue(std::locale::classic());
   s.precision(3);
   s << value;
   return s.str();
