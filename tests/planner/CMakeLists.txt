@@ -1,1 +1,1 @@
-rteb_add_test(NAME rteb_planner_tests SOURCES global_path_test.cpp DEPS rteb::planner)
+rteb_add_test(NAME rteb_planner_tests SOURCES global_path_test.cpp planner_test.cpp DEPS rteb::planner rteb_sim_lib)

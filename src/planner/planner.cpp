@@ -1,0 +1,337 @@
+#include "rteb/planner/planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace rteb {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+DriveCommand ToDriveCommand(const TebCommand& c) {
+  DriveCommand d;
+  d.speed_mps = c.speed_mps;
+  d.steering_rad = c.steering_rad;
+  d.omega_radps = c.omega_radps;
+  d.stop = c.stop;
+  return d;
+}
+
+// The options the band optimiser actually runs with: the planner's vehicle and body.
+TebOptions BandOptions(const PlannerOptions& o) {
+  TebOptions t = o.teb;
+  t.model = o.vehicle;
+  t.footprint = o.footprint;
+  return t;
+}
+
+}  // namespace
+
+bool PlannerOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& section, const std::string& inner) {
+    if (why) *why = "PlannerOptions." + section + ": " + inner;
+    return false;
+  };
+  std::string inner;
+  if (!vehicle.IsValid(&inner)) return fail("vehicle", inner);
+  if (!footprint.IsValid(&inner)) return fail("footprint", inner);
+  if (!distance_map.IsValid(&inner)) return fail("distance_map", inner);
+  if (!BandOptions(*this).IsValid(&inner)) return fail("teb", inner);
+  if (!hybrid_astar.IsValid(&inner)) return fail("hybrid_astar", inner);
+  if (!collision_checker.IsValid(&inner)) return fail("collision_checker", inner);
+  if (!smoother.IsValid(&inner)) return fail("smoother", inner);
+  if (!goal_aligner.IsValid(&inner)) return fail("goal_aligner", inner);
+  if (frame_id.empty()) return fail("frame_id", "must not be empty");
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!non_negative(local_goal_margin_m)) return fail("local_goal_margin_m", "must be finite and >= 0");
+  if (!positive(local_goal_max_distance_m)) return fail("local_goal_max_distance_m", "must be finite and > 0");
+  if (!positive(goal_position_tolerance_m)) return fail("goal_position_tolerance_m", "must be finite and > 0");
+  if (!positive(goal_heading_tolerance_rad)) return fail("goal_heading_tolerance_rad", "must be finite and > 0");
+  if (!non_negative(recovery_hold_distance_m)) return fail("recovery_hold_distance_m", "must be finite and >= 0");
+  if (!non_negative(stall_speed_mps)) return fail("stall_speed_mps", "must be finite and >= 0");
+  if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
+  return true;
+}
+
+std::string PlanResult::BriefReport() const {
+  std::ostringstream os;
+  os.precision(3);
+  os << ToString(status) << ": " << message << " | cmd v=" << command.speed_mps << " m/s delta=" << command.steering_rad
+     << " rad" << (command.stop ? " (stop)" : "") << " | " << diagnostics.total_ms << " ms (map "
+     << diagnostics.distance_map_ms << ", teb " << diagnostics.teb_ms << ", feas " << diagnostics.feasibility_ms;
+  if (diagnostics.recovery_ran)
+    os << ", hA* " << diagnostics.hybrid_astar_ms << " [" << diagnostics.expansions << " exp], smooth "
+       << diagnostics.smoother_ms;
+  os << "), " << diagnostics.teb_iterations << " LM its";
+  return os.str();
+}
+
+struct Planner::Impl {
+  explicit Impl(const Options& o)
+      : options(o),
+        distance_map(o.distance_map),
+        teb(BandOptions(o)),
+        hybrid_astar(o.vehicle, o.hybrid_astar),
+        smoother(o.smoother, o.vehicle, o.footprint),
+        aligner(o.goal_aligner) {}
+
+  Options options;
+  DistanceMap distance_map;
+  TebOptimizer teb;
+  HybridAStar hybrid_astar;
+  Smoother smoother;
+  GoalAligner aligner;
+  // The grid of the current cycle: the caller's (Plan with a map) or our own copy (SetMap).
+  const OccupancyGrid* grid = nullptr;
+  OccupancyGrid owned_grid;
+  // A recovery being followed: its local goal.
+  bool holding = false;
+  Pose2 held_goal;
+  // Consecutive cycles with a command slower than stall_speed_mps.
+  int stalled_cycles = 0;
+
+  PlanResult Cycle(const RobotState& state, const GlobalPath& path, std::chrono::steady_clock::time_point t0,
+                   double map_ms);
+  // Takes the command and the trajectory from the band, and counts stalled cycles.
+  void FollowBand(PlanResult* r) {
+    r->command = ToDriveCommand(teb.Command());
+    r->trajectory = teb.band().ToTrajectory();
+    stalled_cycles = std::abs(r->command.speed_mps) < options.stall_speed_mps ? stalled_cycles + 1 : 0;
+  }
+  // One band optimisation; adds its cost to the diagnostics.
+  TebSummary Optimize(const RobotState& state, const Pose2& goal, const Path* initial_path, PlanDiagnostics* d);
+};
+
+Planner::Planner(const Options& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  impl_ = std::make_unique<Impl>(options);
+}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+const PlannerOptions& Planner::options() const { return impl_->options; }
+const DistanceMap& Planner::distance_map() const { return impl_->distance_map; }
+
+void Planner::Reset() {
+  impl_->teb.Reset();
+  impl_->aligner.Reset();
+  impl_->holding = false;
+  impl_->stalled_cycles = 0;
+}
+
+namespace {
+Status CheckMap(const OccupancyGrid& map, const std::string& frame_id) {
+  if (map.empty()) return Status::Error("the local map is empty");
+  if (map.frame_id() != frame_id)
+    return Status::Error("the local map is in frame '" + map.frame_id() + "', the planner plans in '" + frame_id + "'");
+  return Status::Ok();
+}
+}  // namespace
+
+Status Planner::SetMap(const OccupancyGrid& local_map) {
+  const Status ok = CheckMap(local_map, impl_->options.frame_id);
+  if (!ok) return ok;
+  impl_->owned_grid = local_map;
+  impl_->grid = &impl_->owned_grid;
+  return impl_->distance_map.Build(impl_->owned_grid);
+}
+
+Status Planner::UpdateMap(const std::vector<CellIndex>& now_occupied, const std::vector<CellIndex>& now_free) {
+  if (impl_->grid != &impl_->owned_grid || !impl_->distance_map.built())
+    return Status::Error("UpdateMap needs a map given with SetMap first");
+  for (const CellIndex& c : now_occupied)
+    if (!impl_->owned_grid.InBounds(c)) return Status::Error("UpdateMap: occupied cell out of range");
+  for (const CellIndex& c : now_free)
+    if (!impl_->owned_grid.InBounds(c)) return Status::Error("UpdateMap: free cell out of range");
+  for (const CellIndex& c : now_occupied) impl_->owned_grid.Set(c, CellState::kOccupied);
+  for (const CellIndex& c : now_free) impl_->owned_grid.Set(c, CellState::kFree);
+  const Status s = impl_->distance_map.ExchangeObstacles(now_occupied, now_free);
+  if (!s) return s;
+  return impl_->distance_map.Update();
+}
+
+PlanResult Planner::Plan(const RobotState& state, const GlobalPath& global_path, const OccupancyGrid& local_map) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status ok = CheckMap(local_map, impl_->options.frame_id);
+  if (!ok) {
+    PlanResult r;
+    r.status = PlanStatus::kInvalidInput;
+    r.message = ok.message();
+    return r;
+  }
+  impl_->grid = &local_map;
+  const Status built = impl_->distance_map.Build(local_map);
+  if (!built) {
+    PlanResult r;
+    r.status = PlanStatus::kInvalidInput;
+    r.message = built.message();
+    return r;
+  }
+  return impl_->Cycle(state, global_path, t0, MsSince(t0));
+}
+
+PlanResult Planner::Plan(const RobotState& state, const GlobalPath& global_path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (impl_->grid != &impl_->owned_grid || !impl_->distance_map.built()) {
+    PlanResult r;
+    r.status = PlanStatus::kInvalidInput;
+    r.message = "Plan without a map needs SetMap first";
+    return r;
+  }
+  return impl_->Cycle(state, global_path, t0, 0.0);
+}
+
+TebSummary Planner::Impl::Optimize(const RobotState& state, const Pose2& goal, const Path* initial_path,
+                                   PlanDiagnostics* d) {
+  TebRequest request;
+  request.start = state.pose;
+  request.start_v_mps = state.v_mps;
+  request.start_omega_radps = state.omega_radps;
+  request.goal = goal;
+  request.clearance = &distance_map.DistanceField();
+  request.grid = grid;
+  request.initial_path = initial_path;
+  const TebSummary s = teb.Optimize(request);
+  d->teb_ms += s.total_time_ms;
+  d->feasibility_ms += s.feasibility_time_ms;
+  d->teb_iterations += s.inner_iterations;
+  return s;
+}
+
+PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
+                                std::chrono::steady_clock::time_point t0, double map_ms) {
+  PlanResult r;
+  PlanDiagnostics& d = r.diagnostics;
+  d.distance_map_ms = map_ms;
+  auto finish = [&](PlanStatus status, std::string message) {
+    r.status = status;
+    r.message = std::move(message);
+    d.total_ms = MsSince(t0);
+    return r;
+  };
+
+  // Validate the inputs.
+  if (!state.pose.IsFinite() || !std::isfinite(state.v_mps) || !std::isfinite(state.omega_radps))
+    return finish(PlanStatus::kInvalidInput, "the robot state is not finite");
+  if (path.empty()) return finish(PlanStatus::kInvalidInput, "the global path is empty");
+  for (const Pose2& p : path)
+    if (!p.IsFinite()) return finish(PlanStatus::kInvalidInput, "the global path has a non-finite pose");
+  if (!grid->ContainsWorld(state.pose.position()))
+    return finish(PlanStatus::kInvalidInput, "the robot is outside the local map");
+
+  // At the goal?
+  const Pose2& final_goal = path.back();
+  if (Distance(state.pose, final_goal) <= options.goal_position_tolerance_m &&
+      std::abs(AngleDiff(state.pose.theta(), final_goal.theta())) <= options.goal_heading_tolerance_rad) {
+    holding = false;
+    stalled_cycles = 0;
+    return finish(PlanStatus::kGoalReached, "the goal is reached");
+  }
+
+  // The local goal: a held recovery's, the aligner's, or the farthest free global-path pose.
+  const auto t_goal = std::chrono::steady_clock::now();
+  const CollisionPolicy policy = options.teb.feasibility.collision_policy;
+  const GoalAligner::Decision decision = aligner.Update(state.pose, final_goal);
+  d.aligner_phase = decision.phase;
+  auto usable = [&](const Pose2& g) {
+    return grid->ContainsWorld(g.position()) && !FootprintCollides(*grid, options.footprint, g, policy);
+  };
+  Pose2 local_goal;
+  bool have_goal = false;
+  // The goal aligner's pose comes first; then a recovered band's goal being held.
+  if (decision.phase != GoalAligner::Phase::kInactive && usable(decision.local_goal)) {
+    local_goal = decision.local_goal;
+    have_goal = true;
+  }
+  if (holding && (!have_goal || Distance(local_goal, held_goal) < 1e-9) &&
+      Distance(state.pose, held_goal) > options.recovery_hold_distance_m && usable(held_goal)) {
+    local_goal = held_goal;
+    have_goal = true;
+    d.holding_recovery = true;
+  } else {
+    holding = false;
+  }
+  if (!have_goal) {
+    const long index = SelectLocalGoal(path, *grid, options.footprint, options.local_goal_margin_m,
+                                       options.local_goal_max_distance_m, policy);
+    if (index < 0) {
+      d.local_goal_ms = MsSince(t_goal);
+      if (!grid->ContainsWorld(path.front().position()))
+        return finish(PlanStatus::kInvalidInput, "the global path does not start inside the local map");
+      return finish(PlanStatus::kInfeasibleStopped, "no collision-free global-path pose inside the local map");
+    }
+    local_goal = path[static_cast<std::size_t>(index)];
+  }
+  d.local_goal = local_goal;
+  d.local_goal_ms = MsSince(t_goal);
+
+  // The band, unless the robot has stalled on it.
+  const bool stalled = options.recovery_enabled && stalled_cycles >= options.stall_cycles;
+  std::string why_infeasible;
+  if (stalled) {
+    d.stalled = true;
+    why_infeasible = "the robot stalled for " + std::to_string(stalled_cycles) + " cycles";
+    stalled_cycles = 0;
+  } else {
+    if (stalled_cycles >= options.stall_cycles) {
+      teb.Reset();  // plain TEB: restart from a straight line
+      stalled_cycles = 0;
+    }
+    const TebSummary band = Optimize(state, local_goal, nullptr, &d);
+    d.first_feasibility = band.feasibility;
+    if (band.status == TebStatus::kInvalidInput) return finish(PlanStatus::kInvalidInput, "band: " + band.message);
+    if (band.IsSolutionUsable()) {
+      FollowBand(&r);
+      return finish(PlanStatus::kOk, d.holding_recovery ? "following the recovered band" : "band feasible");
+    }
+    why_infeasible = band.message;
+    holding = false;
+    if (!options.recovery_enabled) {
+      teb.Reset();  // plain TEB restarts from a straight line next cycle
+      return finish(PlanStatus::kInfeasibleStopped, "band infeasible (recovery off): " + why_infeasible);
+    }
+  }
+  holding = false;
+
+  // Recovery: hybrid A* -> smoother -> band reinitialised from the smoothed path.
+  d.recovery_ran = true;
+  const auto t_search = std::chrono::steady_clock::now();
+  const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);
+  HybridAStarResult search = hybrid_astar.Plan(state.pose, local_goal, checker);
+  d.hybrid_astar_ms = MsSince(t_search);
+  d.hybrid_astar_status = search.status;
+  d.expansions = search.statistics.expansions;
+  if (!search.IsSolutionUsable()) {
+    teb.Reset();
+    return finish(PlanStatus::kInfeasibleStopped,
+                  "band infeasible (" + why_infeasible + "); hybrid A*: " + search.message);
+  }
+  const auto t_smooth = std::chrono::steady_clock::now();
+  Smoother::Summary smoothing;
+  r.recovery_path = smoother.Smooth(search.path, distance_map.VoronoiField(), distance_map.DistanceField(), *grid,
+                                    &smoothing);
+  d.smoother_ms = MsSince(t_smooth);
+  d.smoother_status = smoothing.status;
+
+  const TebSummary band = Optimize(state, local_goal, &r.recovery_path, &d);
+  if (band.IsSolutionUsable()) {
+    holding = options.recovery_hold_distance_m > 0.0;
+    held_goal = local_goal;
+    FollowBand(&r);
+    return finish(PlanStatus::kRecovered, "band infeasible (" + why_infeasible + "); recovered through hybrid A* (" +
+                                              std::to_string(search.statistics.expansions) + " expansions)");
+  }
+  teb.Reset();
+  return finish(PlanStatus::kInfeasibleStopped,
+                "band infeasible (" + why_infeasible + "); the band from the recovery path is infeasible too (" +
+                    band.message + ")");
+}
+
+}  // namespace rteb

@@ -1,0 +1,247 @@
+#include "rteb/planner/planner.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "worlds.hpp"
+
+namespace rteb {
+namespace {
+
+// Integrates the kinematic bicycle model under the planner's commands (ideal actuators).
+struct ClosedLoop {
+  Planner planner;
+  RobotState state;
+  RouteFollower route;
+  double dt_s = 0.1;
+  int recoveries = 0;
+  int stops = 0;
+  bool collided = false;
+  PlanResult last;
+  std::vector<Pose2> local_goals;
+
+  ClosedLoop(const PlannerOptions& options, const Pose2& start, const std::vector<Pose2>& waypoints)
+      : planner(options) {
+    state.pose = start;
+    route.SetRoute(waypoints);
+  }
+
+  // Runs until the goal is reached or `cycles` pass; true when the goal is reached.
+  bool Run(const OccupancyGrid& map, int cycles) {
+    const Footprint fp = planner.options().footprint;
+    const double L = planner.options().vehicle.wheelbase_m;
+    for (int k = 0; k < cycles; ++k) {
+      last = planner.Plan(state, route.Update(state.pose), map);
+      if (last.status == PlanStatus::kGoalReached) return true;
+      if (last.diagnostics.recovery_ran) ++recoveries;
+      if (last.command.stop) ++stops;
+      if (local_goals.empty() || Distance(local_goals.back(), last.diagnostics.local_goal) > 1e-6)
+        local_goals.push_back(last.diagnostics.local_goal);
+      const double v = last.command.stop ? 0.0 : last.command.speed_mps;
+      const double omega = v * std::tan(last.command.steering_rad) / L;
+      const double th = state.pose.theta();
+      state.pose = Pose2(state.pose.x() + v * std::cos(th + 0.5 * omega * dt_s) * dt_s,
+                         state.pose.y() + v * std::sin(th + 0.5 * omega * dt_s) * dt_s, th + omega * dt_s);
+      state.v_mps = v;
+      state.omega_radps = omega;
+      if (FootprintCollides(map, fp, state.pose)) {
+        collided = true;
+        return false;
+      }
+    }
+    return false;
+  }
+};
+
+OccupancyGrid WallWithSideOpening() {
+  OccupancyGrid map(300, 200, 0.1);
+  for (int y = 0; y < 200; ++y) {
+    if (y >= 140 && y < 165) continue;  // a 2.5 m opening, 4 to 6.5 m off the straight line
+    for (int x = 120; x < 130; ++x) map.Set(x, y, CellState::kOccupied);
+  }
+  return map;
+}
+
+TEST(PlannerOptions, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(PlannerOptions().IsValid(&why)) << why;
+  PlannerOptions bad;
+  bad.teb.dt_ref_s = -1.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("teb"), std::string::npos);
+  EXPECT_THROW(Planner{bad}, std::invalid_argument);
+}
+
+TEST(PlannerOptions, YamlRoundTripAndErrors) {
+  PlannerOptions o;
+  o.recovery_enabled = false;
+  o.teb.weight_obstacle = 77.0;
+  o.hybrid_astar.heuristic = HybridAStarHeuristic::kAdmissible;
+  o.vehicle.wheelbase_m = 0.7;
+  const std::string yaml = PlannerOptionsToYaml(o);
+  const Result<PlannerOptions> back = ParsePlannerOptions(yaml);
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(PlannerOptionsToYaml(back.value()), yaml);
+  EXPECT_FALSE(back.value().recovery_enabled);
+  EXPECT_DOUBLE_EQ(back.value().teb.weight_obstacle, 77.0);
+
+  auto error_of = [](const std::string& text) {
+    const Result<PlannerOptions> r = ParsePlannerOptions(text, "test.yaml");
+    EXPECT_FALSE(r.ok()) << text;
+    return r.ok() ? std::string() : r.error();
+  };
+  EXPECT_NE(error_of("teb:\n  weight_obstacel: 3\n").find("unknown option 'teb.weight_obstacel'"), std::string::npos);
+  EXPECT_NE(error_of("recovery: true\n").find("unknown option 'recovery'"), std::string::npos);
+  EXPECT_NE(error_of("teb:\n  dt_ref_s: fast\n").find("'teb.dt_ref_s' must be a number"), std::string::npos);
+  EXPECT_NE(error_of("teb:\n  dt_ref_s: .nan\n").find("must be finite"), std::string::npos);
+  EXPECT_NE(error_of("hybrid_astar:\n  heuristic: magic\n").find("must be one of paper, admissible"), std::string::npos);
+  EXPECT_NE(error_of("vehicle: 3\n").find("'vehicle' must be a mapping"), std::string::npos);
+  EXPECT_NE(error_of("teb:\n  min_samples: 2.5\n").find("must be an integer"), std::string::npos);
+  EXPECT_NE(error_of("vehicle:\n  wheelbase_m: -1\n").find("wheelbase_m"), std::string::npos);
+  EXPECT_NE(error_of("[1, 2]\n").find("test.yaml"), std::string::npos);
+  const Result<PlannerOptions> missing = LoadPlannerOptions("/nonexistent/options.yaml");
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().find("cannot open"), std::string::npos);
+  EXPECT_TRUE(ParsePlannerOptions("").ok());  // an empty file keeps every default
+}
+
+TEST(Planner, OpenSpaceStraightRouteWithoutRecovery) {
+  const OccupancyGrid map(200, 200, 0.1);
+  ClosedLoop loop(PlannerOptions(), Pose2(2.0, 10.0, 0.0), {Pose2(17.0, 10.0, 0.0)});
+  const bool reached = loop.Run(map, 200);
+  EXPECT_TRUE(reached) << loop.last.BriefReport();
+  EXPECT_EQ(loop.recoveries, 0);
+  EXPECT_FALSE(loop.collided);
+}
+
+TEST(Planner, RecoveryPassesAWallOpeningThatPlainTebCannot) {
+  const OccupancyGrid map = WallWithSideOpening();
+  const Pose2 start(2.0, 10.0, 0.0);
+  const std::vector<Pose2> route = {Pose2(26.0, 10.0, 0.0)};
+
+  ClosedLoop rteb(PlannerOptions(), start, route);
+  const bool reached = rteb.Run(map, 600);
+  EXPECT_TRUE(reached) << rteb.last.BriefReport();
+  EXPECT_GT(rteb.recoveries, 0);
+  EXPECT_FALSE(rteb.collided);
+  RecordProperty("rteb_recoveries", rteb.recoveries);
+
+  PlannerOptions plain;
+  plain.recovery_enabled = false;
+  ClosedLoop teb(plain, start, route);
+  const bool teb_reached = teb.Run(map, 600);
+  EXPECT_FALSE(teb_reached);
+  EXPECT_FALSE(teb.collided);
+  EXPECT_EQ(teb.recoveries, 0);
+  // It ends stopped in front of the wall, saying why.
+  EXPECT_EQ(teb.last.status, PlanStatus::kInfeasibleStopped) << teb.last.BriefReport();
+  EXPECT_LT(teb.state.pose.x(), 12.0);
+}
+
+PlannerOptions ParkingOptions(bool aligner) {
+  PlannerOptions o;
+  o.goal_aligner.enabled = aligner;
+  o.goal_aligner.approach_in_reverse = true;  // pull up ahead of the slot, then back in
+  o.teb.min_obstacle_dist_m = 0.1;
+  o.teb.inflation_dist_m = 0.2;
+  return o;
+}
+
+TEST(Planner, ParallelParkingWithTheGoalAligner) {
+  const sim::World world = sim::MakeParkingWorld(2.0);
+  ClosedLoop loop(ParkingOptions(true), world.start, world.route);
+  const bool reached = loop.Run(world.truth, 600);
+  EXPECT_FALSE(loop.collided);
+  EXPECT_TRUE(reached) << loop.last.BriefReport();
+  EXPECT_LE(Distance(loop.state.pose, world.goal()), 0.2);
+  EXPECT_LE(std::abs(AngleDiff(loop.state.pose.theta(), world.goal().theta())), 0.1);
+  // The local goal was the intermediate pose (1 m behind the goal) before it was the goal.
+  GoalAligner aligner(ParkingOptions(true).goal_aligner);
+  const Pose2 intermediate = aligner.IntermediatePose(world.goal());
+  bool saw_intermediate = false, goal_after = false;
+  for (const Pose2& g : loop.local_goals) {
+    if (Distance(g, intermediate) < 1e-9) saw_intermediate = true;
+    if (saw_intermediate && Distance(g, world.goal()) < 1e-9) goal_after = true;
+  }
+  EXPECT_TRUE(saw_intermediate);
+  EXPECT_TRUE(goal_after);
+
+  // Without the aligner: recorded for comparison (docs/planner.md), not asserted.
+  ClosedLoop plain(ParkingOptions(false), world.start, world.route);
+  plain.Run(world.truth, 600);
+  RecordProperty("final_error_with_aligner_m", std::to_string(Distance(loop.state.pose, world.goal())));
+  RecordProperty("final_error_without_aligner_m", std::to_string(Distance(plain.state.pose, world.goal())));
+  RecordProperty("final_heading_error_without_aligner_rad",
+                 std::to_string(std::abs(AngleDiff(plain.state.pose.theta(), world.goal().theta()))));
+}
+
+TEST(Planner, BadInputIsAStatusWithAMessage) {
+  Planner planner;
+  const OccupancyGrid map(100, 100, 0.1);
+  const GlobalPath path = {Pose2(1, 1, 0), Pose2(5, 5, 0)};
+  RobotState state;
+  state.pose = Pose2(1, 1, 0);
+
+  RobotState nan_state = state;
+  nan_state.pose = Pose2(std::nan(""), 1, 0);
+  PlanResult r = planner.Plan(nan_state, path, map);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("not finite"), std::string::npos);
+  EXPECT_TRUE(r.command.stop);
+
+  r = planner.Plan(state, GlobalPath(), map);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("global path is empty"), std::string::npos);
+
+  r = planner.Plan(state, {Pose2(1, 1, 0), Pose2(50, 50, 0)}, map);  // goal outside the map
+  EXPECT_NE(r.status, PlanStatus::kGoalReached);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_TRUE(r.status == PlanStatus::kOk || r.status == PlanStatus::kRecovered ||
+              r.status == PlanStatus::kInfeasibleStopped)
+      << r.BriefReport();  // the local goal stays inside the window
+
+  r = planner.Plan(state, path, OccupancyGrid());
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("empty"), std::string::npos);
+
+  OccupancyGrid other_frame(100, 100, 0.1);
+  other_frame.set_frame_id("odom");
+  r = planner.Plan(state, path, other_frame);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("'odom'"), std::string::npos);
+
+  RobotState outside = state;
+  outside.pose = Pose2(-5, 1, 0);
+  r = planner.Plan(outside, path, map);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("outside the local map"), std::string::npos);
+
+  EXPECT_FALSE(planner.UpdateMap({CellIndex{1, 1}}, {}).ok());  // no SetMap yet
+  EXPECT_EQ(planner.Plan(state, path).status, PlanStatus::kInvalidInput);
+}
+
+TEST(Planner, IncrementalMapUpdatesMatchAFullRebuild) {
+  OccupancyGrid map(120, 120, 0.1);
+  Planner incremental;
+  ASSERT_TRUE(incremental.SetMap(map).ok());
+  std::vector<CellIndex> added;
+  for (int y = 50; y < 60; ++y) added.push_back({70, y});
+  ASSERT_TRUE(incremental.UpdateMap(added, {}).ok());
+  for (const CellIndex& c : added) map.Set(c, CellState::kOccupied);
+  Planner full;
+  RobotState state;
+  state.pose = Pose2(2, 5.5, 0);
+  const GlobalPath path = {Pose2(2, 5.5, 0), Pose2(11, 5.5, 0)};
+  const PlanResult a = incremental.Plan(state, path);
+  const PlanResult b = full.Plan(state, path, map);
+  EXPECT_EQ(a.status, b.status);
+  for (int y = 0; y < 120; y += 3)
+    for (int x = 0; x < 120; x += 3)
+      EXPECT_NEAR(incremental.distance_map().ObstacleDistance(x, y), full.distance_map().ObstacleDistance(x, y), 0.011);
+  EXPECT_FALSE(incremental.UpdateMap({CellIndex{500, 1}}, {}).ok());
+}
+
+}  // namespace
+}  // namespace rteb
