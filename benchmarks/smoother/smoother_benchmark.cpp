@@ -1,31 +1,41 @@
-// BM_Smoother/N: one Smoother::Smooth call on an N-point path, default options (the paper's
-// weights), one core. The path is a zig-zag through the analytic 4 m corridor of the smoother's
-// tests (tests/smoother/analytic_worlds.hpp): the fields are closed-form, so the time is the
-// smoother's own (Ceres solve, guards, exact footprint check).
+// BM_Smoother/N: one Smoother::Smooth call on the narrow_gap recovery path (hybrid A* with
+// default options in tests/support's narrow_gap world, DistanceMap's fields), resampled
+// beforehand to N points, default smoother options otherwise (the paper's weights), one core.
+// The time covers the whole call: the Ceres solve, the guards and the exact footprint check.
+
 
 #include <benchmark/benchmark.h>
 
-#include "analytic_worlds.hpp"
 #include "rteb/smoother/smoother.hpp"
+#include "scenario_paths.hpp"
 
 namespace {
 
-using rteb::smoother_testing::CorridorWorld;
+const rteb::smoother_testing::ScenarioPath& NarrowGapPath() {
+  static const rteb::smoother_testing::ScenarioPath plan =
+      rteb::smoother_testing::PlanScenario(rteb::testing::NarrowGap());
+  return plan;
+}
 
 void BM_Smoother(benchmark::State& state) {
+  const auto& plan = NarrowGapPath();
+  if (!plan.ok) {
+    state.SkipWithError(plan.message.c_str());
+    return;
+  }
   const int n = static_cast<int>(state.range(0));
-  CorridorWorld world;
-  const rteb::Path input = rteb::smoother_testing::PathThrough(
-      rteb::smoother_testing::ZigZag(2.0, 18.0, 16.0 / (n - 1), 3.0, 0.4, 4.0), rteb::Direction::kForward);
-  const rteb::Smoother smoother(rteb::Smoother::Options(), rteb::AckermannModel::Hunter2(),
-                                rteb::Footprint::Hunter2());
+  const rteb::Path input = rteb::ResamplePath(plan.path, plan.path.Length() / (n - 1));
+  rteb::Smoother::Options options;
+  options.resample_spacing_m = 0.0;  // the input already has N points
+  const rteb::Smoother smoother(options, plan.scenario.vehicle.model, plan.scenario.vehicle.footprint);
   rteb::Smoother::Summary summary;
   for (auto _ : state) {
-    rteb::Path out = smoother.Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
+    rteb::Path out = smoother.Smooth(input, plan.map->VoronoiField(), plan.map->DistanceField(),
+                                     plan.scenario.grid, &summary);
     benchmark::DoNotOptimize(out);
   }
   state.counters["points"] = static_cast<double>(input.size());
-  state.counters["iterations"] = summary.iterations;
+  state.counters["lm_iterations"] = summary.iterations;
   state.counters["solver_ms"] = summary.solver_time_s * 1e3;
   state.SetLabel(rteb::ToString(summary.status));
 }

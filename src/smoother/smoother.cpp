@@ -529,8 +529,14 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
     }
     if (!accepted) {
       ++sum.num_guarded_segments;
-      take(std::vector<PathPose>(path.poses.begin() + static_cast<std::ptrdiff_t>(seg.first),
-                                 path.poses.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+      // No move passed: keep the resampled points unmoved if they pass the clearance floor
+      // (the curvature and cost are the start's own), otherwise the input's own poses.
+      if (options_.resample_spacing_m > 0.0 && MinClearance(start.points, clearance) >= clearance_floor) {
+        take(SegmentPoses(start));
+      } else {
+        take(std::vector<PathPose>(path.poses.begin() + static_cast<std::ptrdiff_t>(seg.first),
+                                   path.poses.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+      }
     } else {
       ++sum.num_smoothed_segments;
       any_moved = true;

@@ -26,6 +26,7 @@ TEST(SmootherOnDistanceMap, ZigZagInCorridorGetsClearerAndSmoother) {
   const Path input = PathThrough(ZigZag(2.0, 18.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
   Smoother::Options options;
   options.max_solver_time_s = 10.0;  // never reached, even in sanitizer builds
+  options.resample_spacing_m = 0.0;  // compare point by point
   const Smoother smoother(options, AckermannModel::Hunter2(), Footprint::Hunter2());
   Smoother::Summary summary;
   const Path out = smoother.Smooth(input, map.VoronoiField(), clearance, world.grid, &summary);

@@ -48,6 +48,7 @@ double FractionWithin(const Path& p, double bound) {
 Smoother::Options TestOptions() {
   Smoother::Options o;
   o.max_solver_time_s = 10.0;
+  o.resample_spacing_m = 0.0;  // these tests compare the output point by point with the input
   return o;
 }
 

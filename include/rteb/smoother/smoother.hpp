@@ -127,7 +127,9 @@ class RTEB_SMOOTHER_EXPORT Smoother {
     /// When > 0, every same-direction segment is resampled before smoothing to points about
     /// this far apart (metres, along a cubic Hermite curve through the poses and their
     /// headings); its start and end poses are kept exactly. 0 keeps the input's points.
-    double resample_spacing_m = 0.0;
+    /// Default 0.3 m (ours): about the band's pose spacing; on hybrid A*'s 0.1 m samples the
+    /// discrete curvature is noisy and the solve slower for no gain (docs/smoother.md).
+    double resample_spacing_m = 0.3;
 
     /// Curvature tolerance of the guard: a point whose |kappa| was <= kappa_max in the path
     /// the solver started from must end with |kappa| <= curvature_tolerance * kappa_max.
