@@ -138,9 +138,11 @@ struct HybridAStar::Impl {
   Pose2 goal;
   double bin_m = 0.5;
   double heading_bin_rad = 0.0;
+  double heuristic_scale = 1.0;  // lambda_heu * eta
   long long checks = 0;
 
-  Impl(const AckermannModel& m, const Options& o) : model(m), options(o), rs(m.MinTurningRadius()) {
+  Impl(const AckermannModel& m, const Options& o)
+      : model(m), options(o), rs(m.MinTurningRadius()), heuristic_scale(o.heuristic_weight * o.tie_breaking) {
     primitives = BuildMotionPrimitives(model, options.steering_resolution, options.arc_resolution,
                                        options.max_arc_length_m, options.allow_reverse);
     for (const MotionPrimitive& p : primitives) {
@@ -275,7 +277,7 @@ struct HybridAStar::Impl {
 
   double Heuristic(double x, double y, double theta) const {
     if (options.heuristic == HybridAStarHeuristic::kPaper)
-      return options.heuristic_weight * options.tie_breaking * std::hypot(x - goal.x(), y - goal.y());
+      return heuristic_scale * std::sqrt((x - goal.x()) * (x - goal.x()) + (y - goal.y()) * (y - goal.y()));
     const double planar = obstacle.Lookup(x, y);
     if (!std::isfinite(planar)) return planar;
     const double lambda = std::min(options.forward_weight, options.backward_weight);
@@ -506,7 +508,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
         const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
         const RaySample& q = ray.samples[static_cast<std::size_t>(ray.end_sample[j])];
         const double x = node.x + c * q.dx - sn * q.dy, y = node.y + sn * q.dx + c * q.dy;
-        const double theta = WrapAngle(node.theta + p.curvature_per_m * p.arc_length_m);
+        // |dtheta| <= 2 pi here, so one correction wraps to (-pi, pi] (cheaper than remainder).
+        double theta = node.theta + p.curvature_per_m * p.arc_length_m;
+        if (theta > kPi) theta -= kTwoPi;
+        else if (theta <= -kPi) theta += kTwoPi;
+        if (!(theta > -kPi && theta <= kPi)) theta = WrapAngle(theta);
         double g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
                    o.steering_change_weight * std::abs(p.steering_rad - node.steering);
         if (node.direction != 0 && node.direction != ray.direction) g += o.gear_switch_penalty;
