@@ -100,7 +100,7 @@ TEST(ParkingWorld, SlotIsFreeAndStartIsDisplaced) {
     EXPECT_FALSE(FootprintCollides(w.truth, Footprint::Hunter2(), w.goal()));
     EXPECT_FALSE(FootprintCollides(w.truth, Footprint::Hunter2(), w.start));
     // The slot is bounded by the parked boxes: a pose 1.8 m further along is blocked.
-    EXPECT_TRUE(FootprintCollides(w.truth, Footprint::Hunter2(), Pose2(w.goal().x() + 1.8, w.goal().y(), 0.0)));
+    EXPECT_TRUE(FootprintCollides(w.truth, Footprint::Hunter2(), Pose2(w.goal().x() + 2.0, w.goal().y(), 0.0)));
   }
 }
 

@@ -134,7 +134,8 @@ DensityWorldResult MakeDensityWorld(double density, std::uint32_t seed, const De
   const double variety = (1.0 - density) * (1.0 - density);
   const double box_fraction = std::min(0.95, o.box_fraction + 1.2 * density);
   for (int nx = static_cast<int>(field_w / (o.min_spacing_m + 2.0 * jitter + 1.0)); nx >= 1; --nx) {
-    const int ny = std::max(1, static_cast<int>(std::lround(o.height_m / (field_w / nx))));
+    // An odd number of rows, so that the middle row sits on the route: no free corridor along it.
+    const int ny = 2 * std::max(0, static_cast<int>(std::lround((o.height_m / (field_w / nx) - 1.0) / 2.0))) + 1;
     const double px = field_w / nx, py = o.height_m / ny;
     const double hx_max = (px - o.min_spacing_m - 2.0 * jitter) / 2.0;
     const double hy_max = (py - o.min_spacing_m - 2.0 * jitter) / 2.0;

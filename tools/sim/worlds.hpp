@@ -116,7 +116,7 @@ World MakeNarrowGapWorld(std::uint32_t seed, int pair, const NarrowGapWorldOptio
 struct ParkingWorldOptions {
   double resolution_m = 0.1;
   /// Length of the free slot between the two parked boxes, metres.
-  double slot_length_m = 3.2;
+  double slot_length_m = 4.0;
   /// Parked boxes, metres.
   double parked_length_m = 2.0;
   double parked_width_m = 1.0;
