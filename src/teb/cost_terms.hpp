@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -341,6 +343,15 @@ class ForwardDriveCost final : public ceres::SizedCostFunction<1, 3, 3> {
   double sw_;
 };
 
+/// How far a footprint circle reaches from the pose: max_k |o_k| + r_k, metres.
+inline double CirclesReach(const std::vector<Circle>& circles) {
+  double reach = 0.0;
+  for (const Circle& c : circles) reach = std::max(reach, c.center_m.norm() + c.radius_m);
+  return reach;
+}
+/// Slack for fields that are only nearly 1-Lipschitz (an interpolated distance map), metres.
+inline constexpr double kLipschitzMargin = 0.05;
+
 /// Writes the two obstacle residuals of one circle with clearance d (circle surface to the
 /// nearest obstacle) and returns their slopes d r / d d.
 inline void ObstacleResiduals(double d, double sqrt_w_obs, double sqrt_w_infl, double min_dist, double infl_dist,
@@ -369,16 +380,22 @@ class ObstacleCost final : public ceres::CostFunction {
   }
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double* s = p[0];
+    if (AllClear(*ctx_->clearance, s[0], s[1])) {
+      std::fill(r, r + num_residuals(), 0.0);
+      if (j && j[0]) std::fill(j[0], j[0] + 3 * num_residuals(), 0.0);
+      return true;
+    }
     const double c = std::cos(s[2]), sn = std::sin(s[2]);
     const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
     Eigen::Vector2d grad;
     for (std::size_t k = 0; k < circles_.size(); ++k) {
       const double o = circles_[k].center_m.x();
       const double px = s[0] + o * c, py = s[1] + o * sn;
-      const double d = ctx_->clearance->Evaluate(px, py, &grad) - circles_[k].radius_m;
+      const bool need_grad = j && j[0];
+      const double d = ctx_->clearance->Evaluate(px, py, need_grad ? &grad : nullptr) - circles_[k].radius_m;
       double slope[2];
       ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + 2 * k, slope);
-      if (j && j[0]) {
+      if (need_grad) {
         const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
         for (int q = 0; q < 2; ++q) {
           double* row = j[0] + 3 * (2 * k + static_cast<std::size_t>(q));
@@ -392,9 +409,16 @@ class ObstacleCost final : public ceres::CostFunction {
   }
 
  private:
+  // True when no circle of a pose at (x, y) can be within the penalty bands: the clearance field
+  // is a distance (1-Lipschitz), so a circle at offset o sees at least F(x, y) - |o|.
+  bool AllClear(const Field2D& field, double x, double y) const {
+    return field.Evaluate(x, y, nullptr) - reach_ > std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
+  }
+
   const CostContext* ctx_;
   std::vector<Circle> circles_;
   double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+  double reach_ = CirclesReach(circles_);
 };
 
 /// The same clearance residuals at `samples` poses interpolated between two consecutive poses
@@ -423,13 +447,22 @@ class SegmentObstacleCost final : public ceres::CostFunction {
       const double theta = a[2] + t * dtheta;
       const double c = std::cos(theta), sn = std::sin(theta);
       const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
+      if (ctx_->clearance->Evaluate(x, y, nullptr) - reach_ > std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin) {
+        const std::size_t row0 = 2 * static_cast<std::size_t>(i) * nc;
+        std::fill(r + row0, r + row0 + 2 * nc, 0.0);
+        for (int q = 0; q < 2; ++q)
+          if (j && j[q]) std::fill(j[q] + 3 * row0, j[q] + 3 * (row0 + 2 * nc), 0.0);
+        continue;
+      }
       for (std::size_t k = 0; k < nc; ++k) {
         const double o = circles_[k].center_m.x();
-        const double d = ctx_->clearance->Evaluate(x + o * c, y + o * sn, &grad) - circles_[k].radius_m;
+        const bool need_grad = j && (j[0] || j[1]);
+        const double d =
+            ctx_->clearance->Evaluate(x + o * c, y + o * sn, need_grad ? &grad : nullptr) - circles_[k].radius_m;
         const std::size_t row0 = 2 * (static_cast<std::size_t>(i) * nc + k);
         double slope[2];
         ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + row0, slope);
-        if (!j) continue;
+        if (!need_grad) continue;
         const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
         for (int q = 0; q < 2; ++q) {
           const std::size_t row = row0 + static_cast<std::size_t>(q);
@@ -454,6 +487,7 @@ class SegmentObstacleCost final : public ceres::CostFunction {
   std::vector<Circle> circles_;
   int samples_;
   double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+  double reach_ = CirclesReach(circles_);
 };
 
 /// Attraction to a via-point: r = sqrt(w) (x - x_v, y - y_v). Block: the pose.
@@ -502,6 +536,52 @@ class ShortestPathCost final : public ceres::SizedCostFunction<1, 3, 3> {
 
  private:
   double sw_;
+};
+
+/// Several terms over (subsets of) the same parameter blocks stacked into one residual block:
+/// fewer, larger blocks cost Ceres less per evaluation than many tiny ones, while each term
+/// stays a small object of its own. Term t maps its parameter block k onto the stacked block
+/// blocks[k]; its residuals occupy the next rows. Takes ownership of the terms.
+class StackedCost final : public ceres::CostFunction {
+ public:
+  /// `block_sizes`: sizes of the stacked cost's parameter blocks.
+  explicit StackedCost(std::vector<int> block_sizes) {
+    *mutable_parameter_block_sizes() = std::move(block_sizes);
+    set_num_residuals(0);
+  }
+  /// Adds a term whose parameter block k is the stacked block blocks[k].
+  void Add(ceres::CostFunction* term, std::vector<int> blocks) {
+    terms_.push_back({std::unique_ptr<ceres::CostFunction>(term), std::move(blocks), num_residuals()});
+    set_num_residuals(num_residuals() + term->num_residuals());
+  }
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    const int rows = num_residuals();
+    if (j) {
+      for (std::size_t b = 0; b < sizes.size(); ++b)
+        if (j[b]) std::fill(j[b], j[b] + static_cast<std::size_t>(rows) * sizes[b], 0.0);
+    }
+    const double* tp[kMaxBlocks];
+    double* tj[kMaxBlocks];
+    for (const Term& t : terms_) {
+      for (std::size_t k = 0; k < t.blocks.size(); ++k) {
+        const int b = t.blocks[k];
+        tp[k] = p[b];
+        tj[k] = j && j[b] ? j[b] + static_cast<std::size_t>(t.row) * sizes[b] : nullptr;
+      }
+      if (!t.cost->Evaluate(tp, r + t.row, j ? tj : nullptr)) return false;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kMaxBlocks = 8;
+  struct Term {
+    std::unique_ptr<ceres::CostFunction> cost;
+    std::vector<int> blocks;
+    int row;
+  };
+  std::vector<Term> terms_;
 };
 
 }  // namespace teb_internal

@@ -90,7 +90,8 @@ struct TebOptimizer::Impl {
   // solve continues from it instead of restarting with an undamped Gauss–Newton step.
   double trust_region_radius = kInitialTrustRegionRadius;
 
-  explicit Impl(const TebOptions& o) : options(o), circles(o.footprint.CoveringCircles(o.footprint_circles)) {
+  explicit Impl(const TebOptions& o)
+      : options(o), circles(o.footprint.CoveringCircles(o.footprint_circles)) {
     band.Reserve(o.max_samples + 1);
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -144,54 +145,54 @@ struct TebOptimizer::Impl {
     problem->SetParameterBlockConstant(band.mutable_pose_data(n - 1));
     for (int i = 0; i + 1 < n; ++i) {
       problem->AddParameterBlock(band.mutable_dt_data(i), 1);
+      // A bound, not a manifold: with bounds Ceres' trust-region minimiser runs a projected line
+      // search along each LM step, which costs about three extra Jacobian evaluations per
+      // iteration but converges far better on the band than plain steps (docs/teb.md).
       problem->SetParameterLowerBound(band.mutable_dt_data(i), 0, o.min_dt_s);
     }
     const AckermannModel& m = o.model;
     const bool forbid_reverse = m.max_reverse_speed_mps <= 0.0;
+    const bool obstacles = o.weight_obstacle > 0.0 || o.weight_inflation > 0.0;
+    const bool accelerations = o.weight_acceleration > 0.0 || o.weight_angular_acceleration > 0.0;
     const double eps = o.penalty_epsilon;
+    // One stacked residual block per segment (pose a, pose b, dt) with every term on it, the
+    // obstacle term of pose b included; one block per acceleration triple.
     for (int i = 0; i + 1 < n; ++i) {
-      double* a = band.mutable_pose_data(i);
-      double* b = band.mutable_pose_data(i + 1);
-      double* dt = band.mutable_dt_data(i);
-      if (o.weight_optimal_time > 0.0) problem->AddResidualBlock(new TimeOptimalCost(o.weight_optimal_time), nullptr, dt);
-      problem->AddResidualBlock(new VelocityCost(o.weight_max_velocity, o.weight_max_angular_velocity,
-                                                 m.max_reverse_speed_mps, m.max_speed_mps, o.max_angular_speed_radps, eps),
-                                nullptr, a, b, dt);
-      problem->AddResidualBlock(
-          new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius()), nullptr,
-          a, b);
+      auto* seg = new StackedCost({3, 3, 1});
+      if (o.weight_optimal_time > 0.0) seg->Add(new TimeOptimalCost(o.weight_optimal_time), {2});
+      seg->Add(new VelocityCost(o.weight_max_velocity, o.weight_max_angular_velocity, m.max_reverse_speed_mps,
+                                m.max_speed_mps, o.max_angular_speed_radps, eps),
+               {0, 1, 2});
+      seg->Add(new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius()),
+               {0, 1});
       if (forbid_reverse && o.weight_kinematics_forward_drive > 0.0)
-        problem->AddResidualBlock(new ForwardDriveCost(o.weight_kinematics_forward_drive), nullptr, a, b);
-      if (o.weight_shortest_path > 0.0)
-        problem->AddResidualBlock(new ShortestPathCost(o.weight_shortest_path), nullptr, a, b);
-      if (o.obstacle_samples_per_segment > 0 && (o.weight_obstacle > 0.0 || o.weight_inflation > 0.0))
-        problem->AddResidualBlock(
-            new SegmentObstacleCost(&context, circles, o.obstacle_samples_per_segment, o.weight_obstacle,
-                                    o.weight_inflation, o.min_obstacle_dist_m, o.inflation_dist_m, eps),
-            nullptr, a, b);
+        seg->Add(new ForwardDriveCost(o.weight_kinematics_forward_drive), {0, 1});
+      if (o.weight_shortest_path > 0.0) seg->Add(new ShortestPathCost(o.weight_shortest_path), {0, 1});
+      if (obstacles && o.obstacle_samples_per_segment > 0)
+        seg->Add(new SegmentObstacleCost(&context, circles, o.obstacle_samples_per_segment, o.weight_obstacle,
+                                         o.weight_inflation, o.min_obstacle_dist_m, o.inflation_dist_m, eps),
+                 {0, 1});
+      if (obstacles && i + 2 < n)
+        seg->Add(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation, o.min_obstacle_dist_m,
+                                  o.inflation_dist_m, eps),
+                 {1});
+      if (accelerations && i == 0)
+        seg->Add(new BoundaryAccelerationCost(true, &context, o.weight_acceleration, o.weight_angular_acceleration,
+                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                 {0, 1, 2});
+      if (accelerations && i + 2 == n && !o.free_goal_velocity)
+        seg->Add(new BoundaryAccelerationCost(false, &context, o.weight_acceleration, o.weight_angular_acceleration,
+                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                 {0, 1, 2});
+      problem->AddResidualBlock(seg, nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
+                                band.mutable_dt_data(i));
     }
-    if (o.weight_obstacle > 0.0 || o.weight_inflation > 0.0) {
-      for (int i = 1; i + 1 < n; ++i)
-        problem->AddResidualBlock(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation,
-                                                   o.min_obstacle_dist_m, o.inflation_dist_m, eps),
-                                  nullptr, band.mutable_pose_data(i));
-    }
-    if (o.weight_acceleration > 0.0 || o.weight_angular_acceleration > 0.0) {
+    if (accelerations) {
       for (int i = 0; i + 2 < n; ++i)
         problem->AddResidualBlock(new AccelerationCost(o.weight_acceleration, o.weight_angular_acceleration,
                                                        m.max_accel_mps2, o.max_angular_accel_radps2, eps),
                                   nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
                                   band.mutable_pose_data(i + 2), band.mutable_dt_data(i), band.mutable_dt_data(i + 1));
-      problem->AddResidualBlock(new BoundaryAccelerationCost(true, &context, o.weight_acceleration,
-                                                             o.weight_angular_acceleration, m.max_accel_mps2,
-                                                             o.max_angular_accel_radps2, eps),
-                                nullptr, band.mutable_pose_data(0), band.mutable_pose_data(1), band.mutable_dt_data(0));
-      if (!o.free_goal_velocity)
-        problem->AddResidualBlock(new BoundaryAccelerationCost(false, &context, o.weight_acceleration,
-                                                               o.weight_angular_acceleration, m.max_accel_mps2,
-                                                               o.max_angular_accel_radps2, eps),
-                                  nullptr, band.mutable_pose_data(n - 2), band.mutable_pose_data(n - 1),
-                                  band.mutable_dt_data(n - 2));
     }
     for (std::size_t k = 0; k < via_assoc.size(); ++k) {
       const Eigen::Vector2d& v = (*via)[k];

@@ -58,9 +58,8 @@ void TimedElasticBand::InitStraightLine(const Pose2& start, const Pose2& goal, c
     poses_.push_back({start.x() + t * d.x(), start.y() + t * d.y(), WrapAngle(heading)});
   }
   poses_.push_back({goal.x(), goal.y(), goal.theta()});
-  for (int i = 0; i < segments; ++i) {
+  for (int i = 0; i < segments; ++i)
     dts_.push_back(EstimateDt(SegmentLength(i), AngleDiff(poses_[i + 1][2], poses_[i][2]), speed, o));
-  }
 }
 
 Status TimedElasticBand::InitFromPath(const Pose2& start, const Pose2& goal, const Path& path, const TebOptions& o) {

@@ -1,0 +1,128 @@
+// The timed-elastic-band optimiser on the benchmark world of issue 6: a 20 m x 20 m grid at
+// 0.1 m with scattered round obstacles, the clearance read from rteb::DistanceMap, a band across
+// the diagonal with a fixed number of poses (min_samples = max_samples = N, dt_ref = T / (N-1)).
+//   BM_TebOptimize/N        cold start (fresh optimiser: straight-line band, problem build)
+//   BM_TebOptimizeWarm/50   the second cycle of a warm-started band (robot 0.1 s further on)
+//   BM_TebLinearSolver/<s>  BM_TebOptimize/50 with each Ceres linear solver
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "rteb/teb/teb_optimizer.hpp"
+#include "rteb/voronoi/distance_map.hpp"
+#include "teb_scenarios.hpp"
+
+namespace rteb {
+namespace {
+
+struct World {
+  OccupancyGrid grid{200, 200, 0.1};
+  DistanceMap map;
+  Pose2 start{1.5, 1.5, kPi / 4.0};
+  Pose2 goal{18.5, 18.5, kPi / 4.0};
+  World() {
+    teb_test::RasterizeDiscs(teb_test::ScatteredDiscs(25, 42), &grid);
+    if (!map.Build(grid).ok()) std::abort();
+  }
+  TebRequest Request() const {
+    TebRequest r;
+    r.start = start;
+    r.goal = goal;
+    r.clearance = &map.DistanceField();
+    r.grid = &grid;
+    return r;
+  }
+};
+
+const World& TheWorld() {
+  static const World world;
+  return world;
+}
+
+TebOptions OptionsFor(int poses, TebLinearSolver solver = TebOptions().linear_solver) {
+  TebOptions o;
+  const double distance = (TheWorld().goal.position() - TheWorld().start.position()).norm();
+  o.dt_ref_s = distance / o.model.max_speed_mps / (poses - 1);
+  o.dt_hysteresis_s = o.dt_ref_s / 3.0;
+  o.min_dt_s = std::min(o.min_dt_s, o.dt_ref_s / 4.0);
+  o.min_samples = poses;
+  o.max_samples = poses;
+  o.linear_solver = solver;
+  return o;
+}
+
+void Report(benchmark::State& state, double iterations, double feasible, double poses) {
+  const double n = static_cast<double>(state.iterations());
+  state.counters["lm_iterations"] = iterations / n;
+  state.counters["feasible"] = feasible / n;
+  state.counters["poses"] = poses / n;
+}
+
+void RunCold(benchmark::State& state, const TebOptions& options) {
+  const World& w = TheWorld();
+  const TebRequest request = w.Request();
+  double iterations = 0, feasible = 0, poses = 0;
+  for (auto _ : state) {
+    TebOptimizer opt(options);
+    const TebSummary s = opt.Optimize(request);
+    benchmark::DoNotOptimize(s.final_cost);
+    iterations += s.inner_iterations;
+    feasible += s.status == TebStatus::kFeasible;
+    poses += s.poses;
+  }
+  Report(state, iterations, feasible, poses);
+}
+
+void BM_TebOptimize(benchmark::State& state) { RunCold(state, OptionsFor(static_cast<int>(state.range(0)))); }
+BENCHMARK(BM_TebOptimize)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+void BM_TebOptimizeWarm(benchmark::State& state) {
+  const World& w = TheWorld();
+  const TebOptions options = OptionsFor(static_cast<int>(state.range(0)));
+  constexpr double kControlPeriodS = 0.1;
+  double iterations = 0, feasible = 0, poses = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto opt = std::make_unique<TebOptimizer>(options);
+    opt->Optimize(w.Request());
+    // The robot followed the band for one control period.
+    const TimedElasticBand& band = opt->band();
+    TebRequest next = w.Request();
+    next.start = InterpolatePose(band.pose(0), band.pose(1), std::min(1.0, kControlPeriodS / band.dt(0)));
+    next.start_v_mps = band.SegmentSpeed(0);
+    next.start_omega_radps = band.SegmentAngularSpeed(0);
+    state.ResumeTiming();
+    const TebSummary s = opt->Optimize(next);
+    benchmark::DoNotOptimize(s.final_cost);
+    state.PauseTiming();
+    iterations += s.inner_iterations;
+    feasible += s.status == TebStatus::kFeasible;
+    poses += s.poses;
+    opt.reset();
+    state.ResumeTiming();
+  }
+  Report(state, iterations, feasible, poses);
+}
+BENCHMARK(BM_TebOptimizeWarm)->Arg(50)->Unit(benchmark::kMillisecond);
+
+void RegisterLinearSolvers() {
+  const TebLinearSolver solvers[] = {
+      TebLinearSolver::kSparseNormalCholeskySuiteSparse, TebLinearSolver::kSparseNormalCholeskyEigen,
+      TebLinearSolver::kSparseNormalCholeskyCxSparse,    TebLinearSolver::kDenseNormalCholesky,
+      TebLinearSolver::kDenseQr,                         TebLinearSolver::kDenseSchur,
+      TebLinearSolver::kSparseSchur,                     TebLinearSolver::kIterativeSchur,
+      TebLinearSolver::kCgnr};
+  for (TebLinearSolver s : solvers) {
+    benchmark::RegisterBenchmark((std::string("BM_TebLinearSolver/") + ToString(s)).c_str(),
+                                 [s](benchmark::State& state) { RunCold(state, OptionsFor(50, s)); })
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+const int kRegistered = (RegisterLinearSolvers(), 0);
+
+}  // namespace
+}  // namespace rteb
+
+BENCHMARK_MAIN();
