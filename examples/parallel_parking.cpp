@@ -1,5 +1,6 @@
 // Plans a parallel-parking manoeuvre with rteb's hybrid A* (the paper's primitives, cost and
-// heuristic) and writes an SVG picture of the map, the search tree and the path.
+// heuristic), smooths it over the Voronoi field, and writes an SVG picture of the map, the
+// search tree, the raw path and the smoothed one.
 //
 //   parallel_parking [lateral_displacement_m = 3.0] [output.svg = parallel_parking.svg] [--no-tree]
 //
@@ -9,14 +10,15 @@
 // grey, and the vehicle's footprint every metre.
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <string>
 
 #include "rteb/core/ackermann_model.hpp"
 #include "rteb/core/footprint.hpp"
 #include "rteb/core/occupancy_grid.hpp"
+#include "rteb/core/svg_writer.hpp"
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
+#include "rteb/smoother/smoother.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 
 namespace {
@@ -80,50 +82,45 @@ int main(int argc, char** argv) {
   const rteb::HybridAStarResult result = planner.Plan(start, goal, checker);
   std::cout << result.BriefReport() << "\n";
 
+  // The smoother pushes the recovery path into free space over the Voronoi field (the planner
+  // does this before it reinitialises the band from the path).
+  rteb::Path smoothed = result.path;
+  rteb::Smoother::Summary smoothing;
+  if (result.IsSolutionUsable()) {
+    const rteb::Smoother smoother(rteb::Smoother::Options(), model, body);
+    smoothed = smoother.Smooth(result.path, map.VoronoiField(), map.DistanceField(), grid, &smoothing);
+    std::cout << "smoother: " << smoothing.BriefReport() << "\n";
+  }
+
   // The picture: 40 px per metre, y up.
-  const double px = 40.0, w = grid.width() * grid.resolution(), h = grid.height() * grid.resolution();
-  auto X = [&](double x) { return x * px; };
-  auto Y = [&](double y) { return (h - y) * px; };
-  std::ofstream svg(out);
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w * px << "' height='" << h * px << "'>\n"
-      << "<rect width='100%' height='100%' fill='white'/>\n";
-  for (int j = 0; j < grid.height(); ++j) {  // occupied runs of each row
-    for (int i = 0; i < grid.width(); ++i) {
-      if (!grid.IsOccupied(i, j)) continue;
-      int k = i;
-      while (k + 1 < grid.width() && grid.IsOccupied(k + 1, j)) ++k;
-      svg << "<rect x='" << X(i * 0.1) << "' y='" << Y((j + 1) * 0.1) << "' width='" << (k - i + 1) * 0.1 * px
-          << "' height='" << 0.1 * px << "' fill='#444'/>\n";
-      i = k;
+  rteb::SvgWriter svg(0.0, 0.0, grid.width() * grid.resolution(), grid.height() * grid.resolution(), 40.0);
+  svg.Cells(grid, rteb::CellState::kOccupied, "#444");
+  for (const rteb::SearchTreeEdge& e : result.search_tree) svg.Line(e.from.position(), e.to.position(), "#bbb", 1.0);
+  auto draw_path = [&](const rteb::Path& path, const char* forward, const char* reverse, double width, bool bodies) {
+    double since = 1e9;
+    for (std::size_t i = 0; i + 1 < path.poses.size(); ++i) {
+      const bool fwd = path.poses[i].direction == rteb::Direction::kForward;
+      svg.Line(path.poses[i].pose.position(), path.poses[i + 1].pose.position(), fwd ? forward : reverse, width);
+      since += rteb::Distance(path.poses[i].pose, path.poses[i + 1].pose);
+      if (bodies && since >= 1.0) {
+        svg.Body(body, path.poses[i].pose, fwd ? forward : reverse, 1.0);
+        since = 0.0;
+      }
     }
-  }
-  for (const rteb::SearchTreeEdge& e : result.search_tree) {
-    svg << "<line x1='" << X(e.from.x()) << "' y1='" << Y(e.from.y()) << "' x2='" << X(e.to.x()) << "' y2='"
-        << Y(e.to.y()) << "' stroke='#bbb' stroke-width='1'/>\n";
-  }
-  auto draw_body = [&](const rteb::Pose2& p, const char* colour) {
-    const auto c = body.Corners(p);
-    svg << "<polygon fill='none' stroke='" << colour << "' stroke-width='1.5' points='";
-    for (const auto& q : c) svg << X(q.x()) << "," << Y(q.y()) << " ";
-    svg << "'/>\n";
   };
-  const auto& poses = result.path.poses;
-  double since = 1e9;
-  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
-    const bool fwd = poses[i].direction == rteb::Direction::kForward;
-    svg << "<line x1='" << X(poses[i].pose.x()) << "' y1='" << Y(poses[i].pose.y()) << "' x2='"
-        << X(poses[i + 1].pose.x()) << "' y2='" << Y(poses[i + 1].pose.y()) << "' stroke='"
-        << (fwd ? "#1f5fd0" : "#d02020") << "' stroke-width='3'/>\n";
-    since += rteb::Distance(poses[i].pose, poses[i + 1].pose);
-    if (since >= 1.0) {
-      draw_body(poses[i].pose, fwd ? "#1f5fd0" : "#d02020");
-      since = 0.0;
-    }
+  draw_path(result.path, "#1f5fd0", "#d02020", 3.0, true);  // raw hybrid A*: blue forward, red reverse
+  draw_path(smoothed, "#20c0c0", "#ff60ff", 2.0, false);    // smoothed: cyan forward, magenta reverse
+  svg.Body(body, start, "#20a020", 2.0);
+  svg.Body(body, goal, "#e0a000", 2.0);
+  svg.Text({0.2, grid.height() * grid.resolution() - 0.4}, result.BriefReport(), 14);
+  svg.Text({0.2, grid.height() * grid.resolution() - 0.9},
+           "raw: blue forward / red reverse; smoothed: cyan / magenta; smoother " +
+               std::string(rteb::ToString(smoothing.status)),
+           14);
+  if (!svg.Save(out)) {
+    std::cerr << "cannot write " << out << "\n";
+    return 1;
   }
-  draw_body(start, "#20a020");
-  draw_body(goal, "#e0a000");
-  svg << "<text x='10' y='20' font-family='sans-serif' font-size='14'>" << result.BriefReport() << "</text>\n"
-      << "</svg>\n";
   std::cout << "wrote " << out << "\n";
   return result.IsSolutionUsable() ? 0 : 1;
 }

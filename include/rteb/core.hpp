@@ -11,5 +11,6 @@
 #include "rteb/core/path.hpp"
 #include "rteb/core/pose2.hpp"
 #include "rteb/core/result.hpp"
+#include "rteb/core/svg_writer.hpp"
 #include "rteb/core/trajectory.hpp"
 #include "rteb/version.hpp"

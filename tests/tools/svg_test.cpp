@@ -1,9 +1,9 @@
-#include "svg.hpp"
+#include "rteb/core/svg_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
-namespace rteb::sim {
+namespace rteb {
 namespace {
 
 TEST(SvgWriter, ProducesWellFormedXml) {
@@ -27,4 +27,4 @@ TEST(SvgWriter, ProducesWellFormedXml) {
 }
 
 }  // namespace
-}  // namespace rteb::sim
+}  // namespace rteb

@@ -12,7 +12,7 @@
 #include "rteb/hal/simulated_drive.hpp"
 #include "rteb/hal/simulated_gnss_receiver.hpp"
 #include "sensor.hpp"
-#include "svg.hpp"
+#include "rteb/core/svg_writer.hpp"
 
 namespace rteb::sim {
 

@@ -12,9 +12,11 @@
 #include "rteb/core/occupancy_grid.hpp"
 #include "rteb/core/pose2.hpp"
 
-namespace rteb::sim {
+namespace rteb {
 
-/// A small SVG writer in world coordinates (metres, y up): it flips y and scales to pixels.
+/// A small SVG writer in world coordinates (metres, y up): it flips y and scales to pixels. For
+/// pictures of maps, paths, bands and footprints in examples, tools and debugging; text is
+/// escaped, so the output is well-formed XML.
 class SvgWriter {
  public:
   /// The picture shows [x0, x0 + width] x [y0, y0 + height] metres at `px_per_m`.
@@ -112,4 +114,4 @@ class SvgWriter {
   std::ostringstream body_;
 };
 
-}  // namespace rteb::sim
+}  // namespace rteb
