@@ -29,6 +29,13 @@ TebOptions BandOptions(const PlannerOptions& o) {
   return t;
 }
 
+// The vehicle hybrid A* plans the recovery for: the curvature limit scaled by the share.
+AckermannModel RecoveryModel(const PlannerOptions& o) {
+  AckermannModel m = o.vehicle;
+  m.max_steering_rad = std::atan(o.recovery_curvature_share * std::tan(o.vehicle.max_steering_rad));
+  return m;
+}
+
 }  // namespace
 
 bool PlannerOptions::IsValid(std::string* why) const {
@@ -55,6 +62,8 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!non_negative(recovery_hold_distance_m)) return fail("recovery_hold_distance_m", "must be finite and >= 0");
   if (!non_negative(stall_speed_mps)) return fail("stall_speed_mps", "must be finite and >= 0");
   if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
+  if (!(std::isfinite(recovery_curvature_share) && recovery_curvature_share > 0.0 && recovery_curvature_share <= 1.0))
+    return fail("recovery_curvature_share", "must be in (0, 1]");
   return true;
 }
 
@@ -76,7 +85,7 @@ struct Planner::Impl {
       : options(o),
         distance_map(o.distance_map),
         teb(BandOptions(o)),
-        hybrid_astar(o.vehicle, o.hybrid_astar),
+        hybrid_astar(RecoveryModel(o), o.hybrid_astar),
         smoother(o.smoother, o.vehicle, o.footprint),
         aligner(o.goal_aligner) {}
 

@@ -51,6 +51,9 @@ struct PlannerOptions {
   /// recovery's local goal) until the robot is this close to that goal or the band becomes
   /// infeasible, metres. 0 returns to the global path's local goal on the next cycle.
   double recovery_hold_distance_m = 1.0;
+  /// Hybrid A* plans the recovery with this share of the vehicle's curvature limit (0, 1], so
+  /// that the band reinitialised from its path keeps a margin to rho_min after optimisation.
+  double recovery_curvature_share = 0.85;
   /// A robot whose commanded speed stays below stall_speed_mps for stall_cycles cycles while
   /// the goal is not reached is stalled: the band is dropped and (with recovery on) the
   /// recovery runs even though the band passed the feasibility check.

@@ -1,0 +1,1 @@
+rteb_add_benchmark(NAME rteb_planner_benchmark SOURCES planner_benchmark.cpp DEPS rteb::planner)
