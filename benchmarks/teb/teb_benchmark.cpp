@@ -53,26 +53,38 @@ TebOptions OptionsFor(int poses, TebLinearSolver solver = TebOptions().linear_so
   return o;
 }
 
-void Report(benchmark::State& state, double iterations, double feasible, double poses) {
-  const double n = static_cast<double>(state.iterations());
-  state.counters["lm_iterations"] = iterations / n;
-  state.counters["feasible"] = feasible / n;
-  state.counters["poses"] = poses / n;
-}
+struct Totals {
+  double iterations = 0, feasible = 0, poses = 0, build_ms = 0, solve_ms = 0, check_ms = 0;
+  void Add(const TebSummary& s) {
+    iterations += s.inner_iterations;
+    feasible += s.status == TebStatus::kFeasible;
+    poses += s.poses;
+    build_ms += s.build_time_ms;
+    solve_ms += s.solve_time_ms;
+    check_ms += s.feasibility_time_ms;
+  }
+  void Report(benchmark::State& state) const {
+    const double n = static_cast<double>(state.iterations());
+    state.counters["lm_iterations"] = iterations / n;
+    state.counters["feasible"] = feasible / n;
+    state.counters["poses"] = poses / n;
+    state.counters["build_ms"] = build_ms / n;
+    state.counters["solve_ms"] = solve_ms / n;
+    state.counters["check_ms"] = check_ms / n;
+  }
+};
 
 void RunCold(benchmark::State& state, const TebOptions& options) {
   const World& w = TheWorld();
   const TebRequest request = w.Request();
-  double iterations = 0, feasible = 0, poses = 0;
+  Totals totals;
   for (auto _ : state) {
     TebOptimizer opt(options);
     const TebSummary s = opt.Optimize(request);
     benchmark::DoNotOptimize(s.final_cost);
-    iterations += s.inner_iterations;
-    feasible += s.status == TebStatus::kFeasible;
-    poses += s.poses;
+    totals.Add(s);
   }
-  Report(state, iterations, feasible, poses);
+  totals.Report(state);
 }
 
 void BM_TebOptimize(benchmark::State& state) { RunCold(state, OptionsFor(static_cast<int>(state.range(0)))); }
@@ -82,7 +94,7 @@ void BM_TebOptimizeWarm(benchmark::State& state) {
   const World& w = TheWorld();
   const TebOptions options = OptionsFor(static_cast<int>(state.range(0)));
   constexpr double kControlPeriodS = 0.1;
-  double iterations = 0, feasible = 0, poses = 0;
+  Totals totals;
   for (auto _ : state) {
     state.PauseTiming();
     auto opt = std::make_unique<TebOptimizer>(options);
@@ -97,13 +109,11 @@ void BM_TebOptimizeWarm(benchmark::State& state) {
     const TebSummary s = opt->Optimize(next);
     benchmark::DoNotOptimize(s.final_cost);
     state.PauseTiming();
-    iterations += s.inner_iterations;
-    feasible += s.status == TebStatus::kFeasible;
-    poses += s.poses;
+    totals.Add(s);
     opt.reset();
     state.ResumeTiming();
   }
-  Report(state, iterations, feasible, poses);
+  totals.Report(state);
 }
 BENCHMARK(BM_TebOptimizeWarm)->Arg(50)->Unit(benchmark::kMillisecond);
 
