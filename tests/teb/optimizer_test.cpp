@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rteb/voronoi/distance_map.hpp"
 #include "teb_scenarios.hpp"
 
 namespace rteb {
@@ -308,6 +309,29 @@ TEST(TebOptimizer, InitFromPathKeepsTheCusp) {
   EXPECT_GT(v.front(), 0.0);
   EXPECT_LT(v.back(), 0.0);
   EXPECT_GE(MinRadiusRatio(opt.band(), opt.options().model.MinTurningRadius()), 0.95);
+}
+
+}  // namespace
+}  // namespace rteb
+
+namespace rteb {
+namespace {
+
+TEST(TebOptimizer, RoundObstacleOnADistanceMap) {
+  // The same scenario on a rasterised grid, the clearance read from rteb::DistanceMap.
+  // DistanceMap measures between cell centres, which overstates the clearance to a cell's
+  // boundary by up to half a cell; the band is checked against the exact disc with that slack.
+  const std::vector<Disc> discs = {{Eigen::Vector2d(5.0, 0.15), 0.5}};
+  OccupancyGrid grid = FreeGrid();
+  teb_test::RasterizeDiscs(discs, &grid);
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(grid).ok());
+  TebOptimizer opt;
+  const TebSummary s = opt.Optimize(Request(Pose2(0, 0, 0), Pose2(10, 0, 0), map.DistanceField(), grid));
+  ASSERT_EQ(s.status, TebStatus::kFeasible) << s.BriefReport();
+  const DiscField exact(discs);
+  const double clearance = MinCircleClearance(opt.band(), exact, opt.options(), 10);
+  EXPECT_GE(clearance, opt.options().min_obstacle_dist_m - 0.02 - 0.5 * grid.resolution()) << s.BriefReport();
 }
 
 }  // namespace

@@ -1,0 +1,231 @@
+// The band itself: initialisation, auto-resize, pruning, derived quantities; the feasibility
+// check and the command extraction.
+#include "rteb/teb/timed_elastic_band.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "rteb/teb/command.hpp"
+#include "rteb/teb/feasibility.hpp"
+#include "teb_scenarios.hpp"
+
+namespace rteb {
+namespace {
+
+TEST(TimedElasticBand, StraightLineIsEvenAndForward) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0.3), Pose2(6, 0, -0.2), o);
+  const double step = o.dt_ref_s * o.model.max_speed_mps;
+  EXPECT_EQ(band.SegmentCount(), static_cast<int>(std::ceil(6.0 / step)));
+  EXPECT_EQ(band.start(), Pose2(0, 0, 0.3));
+  EXPECT_EQ(band.goal(), Pose2(6, 0, -0.2));
+  for (int i = 1; i + 1 < band.PoseCount(); ++i) EXPECT_DOUBLE_EQ(band.pose(i).theta(), 0.0);
+  for (int i = 0; i < band.SegmentCount(); ++i) {
+    EXPECT_NEAR(band.SegmentLength(i), 6.0 / band.SegmentCount(), 1e-12);
+    EXPECT_GE(band.dt(i), band.SegmentLength(i) / o.model.max_speed_mps - 1e-12);
+    EXPECT_GT(band.SegmentSpeed(i), 0.0);
+  }
+}
+
+TEST(TimedElasticBand, GoalBehindInitialisesBackwardsOnlyWhenAllowed) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(-3, 0, 0), o);
+  for (int i = 0; i < band.SegmentCount(); ++i) EXPECT_LT(band.SegmentSpeed(i), 0.0);
+  o.model.max_reverse_speed_mps = 0.0;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(-3, 0, 0), o);
+  EXPECT_NEAR(std::abs(band.pose(1).theta()), kPi, 1e-12);  // forward-oriented, as TEB does
+}
+
+TEST(TimedElasticBand, MinSamplesAndShortBands) {
+  TebOptions o;
+  o.min_samples = 7;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(0.2, 0, 0), o);
+  EXPECT_EQ(band.PoseCount(), 7);
+  // Only a rotation: headings interpolated, finite intervals.
+  band.InitStraightLine(Pose2(1, 1, 0), Pose2(1, 1, 1.2), o);
+  EXPECT_EQ(band.PoseCount(), 7);
+  EXPECT_TRUE(band.IsFinite());
+  EXPECT_NEAR(band.pose(3).theta(), 0.6, 1e-12);
+}
+
+TEST(TimedElasticBand, AutoResizeSplitsAndMergesTowardsDtRef) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(10, 0, 0), o);
+  // Slow the band down: every interval is 3x dt_ref, so every one is split.
+  for (int i = 0; i < band.SegmentCount(); ++i) band.set_dt(i, 0.9);
+  const double total = band.TotalTime();
+  EXPECT_GT(band.AutoResize(o.dt_ref_s, o.dt_hysteresis_s, o.min_samples, o.max_samples), 0);
+  EXPECT_NEAR(band.TotalTime(), total, 1e-9);  // resizing keeps the timing
+  for (int i = 0; i < band.SegmentCount(); ++i) {
+    EXPECT_LE(band.dt(i), o.dt_ref_s + o.dt_hysteresis_s + 1e-12);
+    EXPECT_GE(band.dt(i), o.dt_ref_s - o.dt_hysteresis_s - 1e-12);
+  }
+  // Fast band: intervals of 0.05 s are merged, but never below min_samples poses.
+  for (int i = 0; i < band.SegmentCount(); ++i) band.set_dt(i, 0.05);
+  band.AutoResize(o.dt_ref_s, o.dt_hysteresis_s, o.min_samples, o.max_samples);
+  for (int i = 0; i < band.SegmentCount(); ++i) EXPECT_GE(band.dt(i), o.dt_ref_s - o.dt_hysteresis_s - 1e-12);
+  EXPECT_EQ(band.start(), Pose2(0, 0, 0));
+  EXPECT_EQ(band.goal(), Pose2(10, 0, 0));
+  // max_samples caps the splits.
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(1, 0, 0), o);
+  ASSERT_LT(band.PoseCount(), 12);
+  for (int i = 0; i < band.SegmentCount(); ++i) band.set_dt(i, 5.0);
+  band.AutoResize(o.dt_ref_s, o.dt_hysteresis_s, 3, 12);
+  EXPECT_EQ(band.PoseCount(), 12);
+}
+
+TEST(TimedElasticBand, PruneDropsPassedPoses) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(9, 0, 0), o);
+  const int n = band.PoseCount();
+  const Pose2 third = band.pose(3);
+  const Pose2 robot(third.x() + 0.05, 0.02, 0.01);
+  EXPECT_EQ(band.PruneAndReanchor(robot, 10, 3), 3);
+  EXPECT_EQ(band.PoseCount(), n - 3);
+  EXPECT_EQ(band.start(), robot);
+  EXPECT_EQ(band.goal(), Pose2(9, 0, 0));
+  // Never below min_samples.
+  EXPECT_EQ(band.PruneAndReanchor(Pose2(8.9, 0, 0), 100, band.PoseCount()), 0);
+}
+
+TEST(TimedElasticBand, TurningRadiusOfAnArc) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(1, 0, 0), o);
+  const double r = 2.5, a = 0.3;
+  band.set_pose(1, Pose2(r * std::sin(a), r * (1 - std::cos(a)), a));
+  EXPECT_NEAR(band.SegmentTurningRadius(0), r, 1e-12);
+  EXPECT_TRUE(std::isinf(band.SegmentTurningRadius(band.SegmentCount() - 1)) ||
+              band.SegmentTurningRadius(band.SegmentCount() - 1) > 0.0);
+  const Trajectory traj = band.ToTrajectory();
+  ASSERT_EQ(traj.size(), static_cast<std::size_t>(band.PoseCount()));
+  EXPECT_NEAR(traj.Duration(), band.TotalTime(), 1e-12);
+  EXPECT_NEAR(traj.points[0].v_mps, band.SegmentSpeed(0), 1e-12);
+}
+
+TEST(TimedElasticBand, InitFromPathRejectsBadPaths) {
+  TebOptions o;
+  TimedElasticBand band;
+  EXPECT_FALSE(band.InitFromPath(Pose2(), Pose2(1, 0, 0), Path(), o).ok());
+  Path p;
+  p.poses = {{Pose2(0, 0, 0), Direction::kForward},
+             {Pose2(std::numeric_limits<double>::infinity(), 0, 0), Direction::kForward}};
+  EXPECT_FALSE(band.InitFromPath(Pose2(), Pose2(1, 0, 0), p, o).ok());
+  EXPECT_TRUE(band.empty());
+}
+
+// ---- Feasibility ----
+
+OccupancyGrid Grid() { return OccupancyGrid(200, 100, 0.1, Pose2(-2.0, -5.0, 0.0)); }
+
+TEST(Feasibility, FreeStraightBandIsFeasible) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(6, 0, 0), o);
+  const FeasibilityReport r = CheckFeasibility(band, Grid(), o);
+  EXPECT_TRUE(r.feasible()) << r.why;
+  EXPECT_GT(r.collision_checks, r.checked_poses);  // interpolated between poses
+}
+
+TEST(Feasibility, SegmentCrossingAThinWallIsFound) {
+  // Two poses either side of a one-cell wall with a gap in the sampling: only the interpolation
+  // between them sees the wall.
+  TebOptions o;
+  o.footprint = Footprint{0.1, 0.1, 0.2};  // a small body, so that the poses themselves are clear
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(6, 0, 0), o);
+  OccupancyGrid grid = Grid();
+  const double x = 0.5 * (band.pose(1).x() + band.pose(2).x());
+  for (int y = 0; y < grid.height(); ++y) grid.Set(grid.WorldToCell({x, 0.0}).x, y, CellState::kOccupied);
+  EXPECT_FALSE(FootprintCollides(grid, o.footprint, band.pose(1)));
+  EXPECT_FALSE(FootprintCollides(grid, o.footprint, band.pose(2)));
+  const FeasibilityReport r = CheckFeasibility(band, grid, o);
+  EXPECT_EQ(r.status, FeasibilityStatus::kCollision) << r.why;
+  EXPECT_EQ(r.segment, 1);
+}
+
+TEST(Feasibility, LookaheadExtendsTheCheck) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(10, 0, 0), o);
+  OccupancyGrid grid = Grid();
+  for (int y = 0; y < grid.height(); ++y) grid.Set(grid.WorldToCell({5.0, 0.0}).x, y, CellState::kOccupied);
+  o.feasibility.lookahead_m = 0.0;  // 5 poses: about 1.8 m
+  EXPECT_TRUE(CheckFeasibility(band, grid, o).feasible());
+  o.feasibility.lookahead_m = 6.0;
+  EXPECT_EQ(CheckFeasibility(band, grid, o).status, FeasibilityStatus::kCollision);
+}
+
+TEST(Feasibility, LimitsAndNonFinite) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(6, 0, 0), o);
+  const OccupancyGrid grid = Grid();
+  TimedElasticBand fast = band;
+  fast.set_dt(1, fast.dt(1) / 2.0);  // twice the speed limit
+  EXPECT_EQ(CheckFeasibility(fast, grid, o).status, FeasibilityStatus::kVelocityLimit);
+  TimedElasticBand sharp = band;
+  sharp.set_pose(1, Pose2(sharp.pose(1).x(), 0.0, 0.8));  // 0.8 rad in 0.46 m: radius ~0.6 m
+  const FeasibilityReport r = CheckFeasibility(sharp, grid, o);
+  EXPECT_EQ(r.status, FeasibilityStatus::kTurningRadius) << r.why;
+  EXPECT_EQ(r.segment, 0);
+  TimedElasticBand broken = band;
+  broken.set_dt(2, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(CheckFeasibility(broken, grid, o).status, FeasibilityStatus::kNonFinite);
+  broken = band;
+  broken.set_pose(3, Pose2(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  EXPECT_EQ(CheckFeasibility(broken, grid, o).status, FeasibilityStatus::kNonFinite);
+  broken = band;
+  broken.set_dt(0, 0.0);
+  EXPECT_EQ(CheckFeasibility(broken, grid, o).status, FeasibilityStatus::kNonPositiveTime);
+  EXPECT_EQ(CheckFeasibility(TimedElasticBand(), grid, o).status, FeasibilityStatus::kInvalidInput);
+  // Reversing is a velocity violation when the model forbids it.
+  TimedElasticBand back;
+  back.InitStraightLine(Pose2(3, 0, 0), Pose2(0, 0, 0), o);
+  EXPECT_TRUE(CheckFeasibility(back, grid, o).feasible());
+  o.model.max_reverse_speed_mps = 0.0;
+  EXPECT_EQ(CheckFeasibility(back, grid, o).status, FeasibilityStatus::kVelocityLimit);
+}
+
+// ---- Command ----
+
+TEST(Command, AckermannSteeringFromTheFirstSegment) {
+  const AckermannModel m = AckermannModel::Hunter2();
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(5, 0, 0), o);
+  // First segment: an arc of radius 3 m driven at 1 m/s.
+  const double r = 3.0, a = 0.15, len = 2.0 * r * std::sin(a / 2.0);
+  band.set_pose(1, Pose2(r * std::sin(a), r * (1 - std::cos(a)), a));
+  band.set_dt(0, len / 1.0);
+  const TebCommand c = ExtractCommand(band, m);
+  EXPECT_FALSE(c.stop);
+  EXPECT_NEAR(c.speed_mps, 1.0, 1e-9);
+  EXPECT_NEAR(c.omega_radps, a / band.dt(0), 1e-9);
+  EXPECT_NEAR(c.steering_rad, std::atan(m.wheelbase_m * c.omega_radps / c.speed_mps), 1e-12);
+  // Too sharp: clamped to the steering limit.
+  band.set_pose(1, Pose2(0.3, 0.0, 1.0));
+  EXPECT_NEAR(ExtractCommand(band, m).steering_rad, m.max_steering_rad, 1e-12);
+  // Reversing along a left arc (heading grows while backing up): negative speed, and the
+  // steering that curves the car that way.
+  band.set_pose(1, Pose2(-r * std::sin(a), r * (1 - std::cos(a)), -a));
+  const TebCommand back = ExtractCommand(band, m);
+  EXPECT_LT(back.speed_mps, 0.0);
+  EXPECT_NEAR(back.steering_rad, std::atan(m.wheelbase_m * back.omega_radps / back.speed_mps), 1e-12);
+  // Nothing to follow.
+  EXPECT_TRUE(ExtractCommand(TimedElasticBand(), m).stop);
+  band.set_dt(0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(ExtractCommand(band, m).stop);
+  EXPECT_TRUE(StopCommand("infeasible").stop);
+  EXPECT_EQ(StopCommand("infeasible").speed_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace rteb
