@@ -10,3 +10,11 @@ target_link_libraries(rteb_sim PRIVATE rteb_sim_lib)
 # rteb_map_info: what a map file holds, and whether the MRPB start/goal poses are free.
 add_executable(rteb_map_info rteb_map_info.cpp)
 target_link_libraries(rteb_map_info PRIVATE rteb::core)
+
+# rteb_eval: the paper's experiments (tools/sim/evaluation.*), results as Markdown, CSV, JSON, SVG.
+target_sources(rteb_sim_lib PRIVATE sim/evaluation.cpp)
+target_compile_definitions(rteb_sim_lib PRIVATE RTEB_EVAL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+find_package(Threads REQUIRED)
+target_link_libraries(rteb_sim_lib PUBLIC Threads::Threads)
+add_executable(rteb_eval rteb_eval.cpp)
+target_link_libraries(rteb_eval PRIVATE rteb_sim_lib)
