@@ -5,11 +5,15 @@
 #include <stdexcept>
 #include <utility>
 
+#include "row_kernels.hpp"
 #include "site_distance_transform.hpp"
 
 namespace rteb {
 
+using voronoi_internal::FieldParams;
 using voronoi_internal::kInfSq;
+using voronoi_internal::kNoRow;
+using voronoi_internal::kSite;
 using voronoi_internal::kNoLabel;
 using voronoi_internal::kRing;
 using voronoi_internal::Label;
@@ -57,17 +61,21 @@ struct DistanceMap::Impl {
   std::vector<std::uint32_t> changed_voronoi;
   std::vector<std::uint32_t> candidates;
   std::size_t last_changed = 0;
+  // Full-build scratch, kept between builds.
+  std::vector<float> sqrt_table;
+  double sqrt_table_res = 0.0;
+  FieldParams field_params;
+  std::vector<std::int32_t> column;   // per inner cell: nearest site row on one side (see FullBuild)
+  std::vector<std::int32_t> running;  // per column: nearest site row on the other side
+  std::vector<std::int32_t> nearest;  // per column: nearest site row of the current row
+  std::vector<std::uint8_t> marks;    // 4 rows of Voronoi marks
 
   MapFieldView distance_view;
   MapFieldView voronoi_view;
 
   std::size_t Pad(int x, int y) const { return obstacles.Pad(x, y); }
 
-  float DistanceOf(std::size_t p) const {
-    const std::int32_t sq = obstacles.sqdist(p);
-    return sq == kInfSq ? std::numeric_limits<float>::infinity()
-                        : static_cast<float>(std::sqrt(static_cast<double>(sq)) * res);
-  }
+  float DistanceOf(std::size_t p) const { return voronoi_internal::MetresOf(obstacles.sqdist(p), field_params); }
 
   // Lau et al.'s rule over the 4-neighbourhood (see the class comment).
   bool IsVoronoiCell(std::size_t p, int x, int y) const {
@@ -101,22 +109,7 @@ struct DistanceMap::Impl {
     return false;
   }
 
-  float FieldOf(std::size_t p) const {
-    const double d = dist_m[p];
-    const double d_max = options.d_obs_max_m;
-    if (!(d < d_max)) return 0.0f;
-    if (d <= 0.0) return 1.0f;
-    const std::int32_t vs = voronoi.sqdist(p);
-    const double a = options.falloff == VoronoiFalloff::kPaper ? 1.0 - (d / d_max) * (d / d_max)
-                                                               : ((d_max - d) / d_max) * ((d_max - d) / d_max);
-    const double s = options.lambda_v_m / (options.lambda_v_m + d);
-    double r = 1.0;
-    if (vs != kInfSq) {
-      const double dv = std::sqrt(static_cast<double>(vs)) * res;
-      r = dv / (d + dv);
-    }
-    return static_cast<float>(a * s * r);
-  }
+  float FieldOf(std::size_t p) const { return voronoi_internal::FieldOf(dist_m[p], voronoi.sqdist(p), field_params); }
 
   void FillRing(std::vector<float>* a, float wall_value) const {
     float* v = a->data();
@@ -131,24 +124,121 @@ struct DistanceMap::Impl {
     }
   }
 
-  void BuildVoronoiAndField() {
-    voronoi.Reset(w, h, /*ring_sites=*/false, kInfSq);
-    for (int y = 0; y < h; ++y) {
-      std::size_t p = Pad(0, y);
-      for (int x = 0; x < w; ++x, ++p) {
-        dist_m[p] = DistanceOf(p);
-        if (IsVoronoiCell(p, x, y)) voronoi.SetSiteFlag(p, true);
-      }
-    }
-    voronoi.FullBuild();
-    for (int y = 0; y < h; ++y) {
-      std::size_t p = Pad(0, y);
-      for (int x = 0; x < w; ++x, ++p) field[p] = FieldOf(p);
-    }
-    FillRing(&dist_m, 0.0f);
-    FillRing(&field, 1.0f);
-  }
+  void FullBuild(const OccupancyGrid& grid, std::int64_t max_sq);
+  void FinishVoronoiRow(int y, std::uint8_t* mark_a, const std::uint8_t* mark_b);
 };
+
+// Writes the Voronoi flags of row y from its marks (mark_a | mark_b; with spur pruning every
+// marked cell is re-checked by the full rule), and the column pass of d_vor from below: `column`
+// row y = the nearest Voronoi row at or below y. Needs the d_obs rows y - 1 .. y + 1.
+void DistanceMap::Impl::FinishVoronoiRow(int y, std::uint8_t* mark_a, const std::uint8_t* mark_b) {
+  std::uint8_t* fv = voronoi.mutable_flags_data() + Pad(0, y);
+  std::int32_t* col = column.data() + static_cast<std::size_t>(y) * w;
+  const std::int32_t* below = y + 1 < h ? col + w : nullptr;
+  for (int x = 0; x < w; ++x) mark_a[x] = static_cast<std::uint8_t>(mark_a[x] | mark_b[x]);
+  if (options.prune_spurs) {
+    const std::size_t p0 = Pad(0, y);
+    for (int x = 0; x < w; ++x)
+      if (mark_a[x] != 0) mark_a[x] = IsVoronoiCell(p0 + x, x, y) ? 1 : 0;
+  }
+  if (below != nullptr) {
+    for (int x = 0; x < w; ++x) {
+      fv[x] = mark_a[x] != 0 ? kSite : 0;
+      col[x] = mark_a[x] != 0 ? y : below[x];
+    }
+  } else {
+    for (int x = 0; x < w; ++x) {
+      fv[x] = mark_a[x] != 0 ? kSite : 0;
+      col[x] = mark_a[x] != 0 ? y : kNoRow;
+    }
+  }
+}
+
+// The full pipeline in three sweeps over the rows, each row's data used while it is in cache:
+//  1. down: obstacle flags from the grid; `column` = nearest obstacle row at or above each cell;
+//  2. up: combined with the nearest obstacle row below, d_obs's row pass (exact, with labels);
+//     once rows y .. y + 2 are done, the Voronoi edges between rows y and y + 1 and in row y
+//     complete row y + 1's Voronoi flags, and `column` (row y + 1, no longer needed for d_obs)
+//     becomes the nearest Voronoi row at or below;
+//  3. down: combined with the nearest Voronoi row above, d_vor's row pass, then d_obs in metres
+//     and the field.
+void DistanceMap::Impl::FullBuild(const OccupancyGrid& grid, std::int64_t max_sq) {
+  using voronoi_internal::CombineColumnRow;
+  using voronoi_internal::VoronoiEdges;
+  obstacles.PrepareFullBuild(w, h, wall, max_sq);
+  voronoi.PrepareFullBuild(w, h, /*ring_sites=*/false, kInfSq);
+  if (sqrt_table_res != res || sqrt_table.empty()) {
+    voronoi_internal::FillSqrtTable(res, &sqrt_table);
+    sqrt_table_res = res;
+  }
+  field_params.sqrt_table = sqrt_table.data();
+  field_params.resolution = res;
+  field_params.d_obs_max = static_cast<float>(options.d_obs_max_m);
+  field_params.lambda = static_cast<float>(options.lambda_v_m);
+  field_params.paper_falloff = options.falloff == VoronoiFalloff::kPaper;
+  const std::size_t n = static_cast<std::size_t>(w + 2) * static_cast<std::size_t>(h + 2);
+  if (dist_m.size() != n) {
+    dist_m.assign(n, 0.0f);
+    field.assign(n, 0.0f);
+    mark.assign(n, 0);  // Update leaves it all zero, so it is kept between builds
+  }
+  const auto uw = static_cast<std::size_t>(w);
+  column.resize(uw * static_cast<std::size_t>(h));
+  running.resize(uw);
+  nearest.resize(uw);
+  marks.resize(4 * (uw + 1));
+  std::int32_t* col = column.data();
+  std::int32_t* run = running.data();
+  std::int32_t* near = nearest.data();
+  std::uint8_t* fo = obstacles.mutable_flags_data();
+  const std::uint8_t* fv = voronoi.flags_data();
+  const std::int32_t* sqo = obstacles.sqdist_data();
+  const Label* lo = obstacles.label_data();
+
+  // 1.
+  const bool unknown_blocks = options.unknown_cells == UnknownCellPolicy::kObstacle;
+  const CellState* cells = grid.cells().data();
+  std::fill(run, run + w, obstacles.ColumnInitAbove());
+  for (int y = 0; y < h; ++y) {
+    std::int32_t* row = col + static_cast<std::size_t>(y) * uw;
+    voronoi_internal::MarkObstacleRow(cells + static_cast<std::size_t>(y) * uw, unknown_blocks, fo + Pad(0, y),
+                                      y > 0 ? row - w : run, row, w, y);
+  }
+
+  // 2. Marks: a[y & 1] collects the edges' verdicts on row y's cells by their right/lower
+  // neighbour and from the row above, b[y & 1] those by the left neighbour.
+  std::uint8_t* mark_a[2] = {marks.data(), marks.data() + (uw + 1)};
+  std::uint8_t* mark_b[2] = {marks.data() + 2 * (uw + 1), marks.data() + 3 * (uw + 1)};
+  std::fill(run, run + w, obstacles.ColumnInitBelow());
+  for (int y = h - 1; y >= 0; --y) {
+    CombineColumnRow(col + static_cast<std::size_t>(y) * uw, run, fo + Pad(0, y), w, y, near);
+    obstacles.SolveRow(y, near);
+    std::uint8_t* a = mark_a[y & 1];
+    std::uint8_t* b = mark_b[y & 1];
+    std::fill(a, a + w, std::uint8_t{0});
+    std::fill(b, b + w, std::uint8_t{0});
+    const std::size_t p = Pad(0, y);
+    if (w > 1) VoronoiEdges(sqo + p, lo + p, sqo + p + 1, lo + p + 1, w - 1, 0, y, 1, 0, a, b + 1);
+    if (y + 1 < h) {
+      std::uint8_t* a1 = mark_a[(y + 1) & 1];
+      VoronoiEdges(sqo + p, lo + p, sqo + p + stride, lo + p + stride, w, 0, y, 0, 1, a, a1);
+      FinishVoronoiRow(y + 1, a1, mark_b[(y + 1) & 1]);
+    }
+  }
+  FinishVoronoiRow(0, mark_a[0], mark_b[0]);
+
+  // 3.
+  std::fill(run, run + w, voronoi.ColumnInitAbove());
+  const std::int32_t* sqv = voronoi.sqdist_data();
+  for (int y = 0; y < h; ++y) {
+    const std::size_t p = Pad(0, y);
+    CombineColumnRow(col + static_cast<std::size_t>(y) * uw, run, fv + p, w, y, near);
+    voronoi.SolveRow(y, near);
+    voronoi_internal::DistanceAndFieldRow(sqo + p, sqv + p, w, field_params, &dist_m[p], &field[p]);
+  }
+  FillRing(&dist_m, 0.0f);
+  FillRing(&field, 1.0f);
+}
 
 namespace {
 
@@ -310,23 +400,7 @@ Status DistanceMap::Build(const OccupancyGrid& grid) {
   } else {
     m.distance_ceiling_m = static_cast<float>(std::hypot(m.w + 1.0, m.h + 1.0) * m.res);
   }
-  m.obstacles.Reset(m.w, m.h, m.wall, max_sq);
-  const bool unknown_blocks = m.options.unknown_cells == UnknownCellPolicy::kObstacle;
-  const CellState* cells = grid.cells().data();
-  for (int y = 0; y < m.h; ++y) {
-    const CellState* row = cells + static_cast<std::size_t>(y) * m.w;
-    const std::size_t p0 = m.Pad(0, y);
-    for (int x = 0; x < m.w; ++x) {
-      const bool site = row[x] == CellState::kOccupied || (unknown_blocks && row[x] == CellState::kUnknown);
-      if (site) m.obstacles.SetSiteFlag(p0 + x, true);
-    }
-  }
-  m.obstacles.FullBuild();
-  const std::size_t n = static_cast<std::size_t>(m.w + 2) * static_cast<std::size_t>(m.h + 2);
-  m.dist_m.resize(n);
-  m.field.resize(n);
-  m.mark.assign(n, 0);
-  m.BuildVoronoiAndField();
+  m.FullBuild(grid, max_sq);
   m.built = true;
   m.last_changed = 0;
   RefreshCache();

@@ -10,8 +10,35 @@
 #include <limits>
 #include <vector>
 
+// Hot loops are compiled twice on x86-64 with GCC or Clang, for the baseline ISA and for AVX2, and
+// chosen at run time (HasAvx2) so that the binary still runs on any x86-64.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define RTEB_VORONOI_X86_DISPATCH 1
+#else
+#define RTEB_VORONOI_X86_DISPATCH 0
+#endif
+
 namespace rteb {
 namespace voronoi_internal {
+
+/// Test hook: when set, the portable loops run even where AVX2 is available (so that the tests
+/// compare both on one machine). Not thread-safe; set it only while no map is being built.
+inline bool& ForcePortableKernels() {
+  static bool force = false;
+  return force;
+}
+
+#if RTEB_VORONOI_X86_DISPATCH
+/// True when the AVX2 loops are to be used: the CPU has AVX2 (checked once) and the portable ones
+/// are not forced.
+inline bool HasAvx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has && !ForcePortableKernels();
+}
+#endif
 
 /// Coordinates of a site cell in unpadded grid coordinates (-1 and width/height are the ring).
 struct Label {
@@ -21,6 +48,9 @@ struct Label {
 
 inline constexpr std::int16_t kNoLabel = std::numeric_limits<std::int16_t>::min();
 inline constexpr std::int32_t kInfSq = std::numeric_limits<std::int32_t>::max();
+/// "No site in this column" in the column pass; far enough that |kNoRow - y| never wins and
+/// y - kNoRow never overflows.
+inline constexpr std::int32_t kNoRow = -(1 << 28);
 
 /// Per-cell flag bits.
 enum : std::uint8_t {
@@ -52,8 +82,23 @@ class SiteDistanceTransform {
   }
   bool IsSite(std::size_t p) const { return (flags_[p] & kSite) != 0; }
 
-  /// Exact transform from the current site flags (Meijster et al. 2000, with labels).
+  /// Exact transform from the current site flags (Meijster et al. 2000, with labels): the column
+  /// pass, then SolveRow for every row.
   void FullBuild();
+
+  /// Like Reset, but only the ring is initialised: the caller must then write every inner cell's
+  /// flags (mutable_flags_data) and solve every row (SolveRow), as FullBuild does. Keeps the
+  /// buffers (no reallocation, no fill) when the size and options are unchanged.
+  void PrepareFullBuild(int width, int height, bool ring_sites, std::int64_t max_sqdist);
+  /// Row pass of the exact transform for row y. nearest_row[x] is the row of the nearest site in
+  /// column x (ties to the smaller row), or kNoRow when the column has none; the wall ring's rows
+  /// -1 and height() count when ring_sites. Writes the squared distances and labels of row y:
+  /// the nearest site, ties to the smallest column, then (by the column pass) the smallest row.
+  void SolveRow(int y, const std::int32_t* nearest_row);
+  /// The row a full build starts the column pass with from above (-1 when the ring is a wall)
+  /// and from below (height()).
+  std::int32_t ColumnInitAbove() const { return ring_sites_ ? -1 : kNoRow; }
+  std::int32_t ColumnInitBelow() const { return ring_sites_ ? height_ : kNoRow; }
 
   /// Makes an inner cell a site / removes it; effective after Propagate(). No-op when unchanged.
   void AddSite(int x, int y);
@@ -71,6 +116,8 @@ class SiteDistanceTransform {
   const std::int32_t* sqdist_data() const { return sqdist_.data(); }
   const Label* label_data() const { return label_.data(); }
   const std::uint8_t* flags_data() const { return flags_.data(); }
+  std::uint8_t* mutable_flags_data() { return flags_.data(); }
+  std::int32_t* mutable_sqdist_data() { return sqdist_.data(); }
 
  private:
   struct Entry {
@@ -90,6 +137,9 @@ class SiteDistanceTransform {
   }
   void Raise(std::uint32_t p, std::vector<std::uint32_t>* changed);
   void Lower(std::uint32_t p, std::vector<std::uint32_t>* changed);
+  void InitRing();
+  bool SolveRowWindowed(int y, const std::int32_t* nearest_row);
+  void SolveRowEnvelope(int y, const std::int32_t* nearest_row);
 
   int width_ = 0;
   int height_ = 0;
@@ -101,15 +151,14 @@ class SiteDistanceTransform {
   std::vector<std::uint8_t> flags_;
   std::vector<Entry> heap_;                  // binary min-heap on key
   std::vector<std::uint32_t> pending_;       // cells touched by AddSite/RemoveSite
-  // Scratch for FullBuild.
-  std::vector<std::int32_t> column_site_row_;  // per inner cell: row of the nearest site in its column
+  // Scratch for FullBuild / SolveRow.
+  std::vector<std::int32_t> column_site_row_;  // per inner cell: nearest site row at or above it
+  std::vector<std::int32_t> column_below_;     // per column: nearest site row strictly below
+  std::vector<std::int32_t> row_nearest_;      // per column: nearest site row of the current row
+  std::vector<std::int32_t> key_row_;          // windowed row pass: packed keys per column, padded
   std::vector<std::int32_t> env_site_;
   std::vector<std::int32_t> env_start_;
   std::vector<std::int64_t> env_g2_;
-  std::vector<std::int64_t> row_g2_;
-  std::vector<std::int32_t> win_g2_;
-  std::vector<std::int32_t> win_best_;
-  std::vector<std::int32_t> win_arg_;
   int offsets_[8] = {};
 };
 
