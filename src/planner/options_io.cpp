@@ -2,6 +2,8 @@
 // both reading and writing, so the two cannot drift apart, and reading rejects every key that
 // is not in the list.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -127,6 +129,16 @@ class Reader {
   std::set<std::string> taken_;
 };
 
+// The shortest decimal text that reads back as exactly `v`.
+std::string ShortestRoundTrip(double v) {
+  char buf[40];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 // Writes the fields of one section as YAML.
 class Writer {
  public:
@@ -136,10 +148,7 @@ class Writer {
     if (std::isinf(v)) {
       *out_ << ".inf";
     } else {
-      std::ostringstream os;
-      os.precision(17);
-      os << v;
-      *out_ << os.str();
+      *out_ << ShortestRoundTrip(v);
     }
   }
   void operator()(const char* key, int v) { *out_ << YAML::Key << key << YAML::Value << v; }

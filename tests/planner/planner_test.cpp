@@ -1,6 +1,8 @@
 #include "rteb/planner/planner.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -241,6 +243,24 @@ TEST(Planner, IncrementalMapUpdatesMatchAFullRebuild) {
     for (int x = 0; x < 120; x += 3)
       EXPECT_NEAR(incremental.distance_map().ObstacleDistance(x, y), full.distance_map().ObstacleDistance(x, y), 0.011);
   EXPECT_FALSE(incremental.UpdateMap({CellIndex{500, 1}}, {}).ok());
+}
+
+}  // namespace
+}  // namespace rteb
+
+namespace rteb {
+namespace {
+
+// docs/planner_defaults.yaml lists every option with its default; it must stay in step with the
+// code (regenerate it with `rteb_sim --print-options > docs/planner_defaults.yaml`).
+TEST(PlannerOptions, DocumentedDefaultsMatchTheCode) {
+  const std::string path = std::string(RTEB_DATA_DIR) + "/../docs/planner_defaults.yaml";
+  const Result<PlannerOptions> documented = LoadPlannerOptions(path);
+  ASSERT_TRUE(documented.ok()) << documented.error();
+  EXPECT_EQ(PlannerOptionsToYaml(documented.value()), PlannerOptionsToYaml(PlannerOptions()));
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, PlannerOptionsToYaml(PlannerOptions()));
 }
 
 }  // namespace

@@ -1,0 +1,134 @@
+vehicle:
+  wheelbase_m: 0.65
+  max_steering_rad: 0.37
+  max_speed_mps: 1.5
+  max_reverse_speed_mps: 1
+  max_accel_mps2: 1
+  max_steering_rate_radps: 1
+footprint:
+  front_m: 0.815
+  rear_m: 0.165
+  width_m: 0.75
+frame_id: map
+recovery_enabled: true
+local_goal_margin_m: 0.5
+local_goal_max_distance_m: 1e+09
+goal_position_tolerance_m: 0.2
+goal_heading_tolerance_rad: 0.1
+recovery_hold_distance_m: 1
+recovery_curvature_share: 0.85
+stall_speed_mps: 0.02
+stall_cycles: 10
+distance_map:
+  unknown_cells: free
+  outside: free
+  max_distance_m: .inf
+  d_obs_max_m: 2
+  lambda_v_m: 1
+  falloff: paper
+  prune_spurs: false
+  spur_min_angle_rad: 1.7453292519943295
+teb:
+  footprint_circles: 3
+  max_angular_speed_radps: 0.3
+  max_angular_accel_radps2: 0.5
+  dt_ref_s: 0.3
+  dt_hysteresis_s: 0.1
+  min_samples: 3
+  max_samples: 500
+  auto_resize: true
+  min_dt_s: 0.01
+  allow_init_with_backwards_motion: true
+  reinit_goal_distance_m: 1
+  reinit_goal_angle_rad: 0.78
+  prune_lookahead_poses: 10
+  free_goal_velocity: false
+  outer_iterations: 4
+  inner_iterations: 5
+  penalty_epsilon: 0.05
+  function_tolerance: 0.0001
+  linear_solver: sparse_normal_cholesky_suitesparse
+  weight_optimal_time: 1
+  weight_max_velocity: 2
+  weight_max_angular_velocity: 1
+  weight_acceleration: 1
+  weight_angular_acceleration: 1
+  weight_kinematics_nh: 1000
+  weight_kinematics_turning_radius: 100
+  weight_kinematics_forward_drive: 10000
+  weight_obstacle: 50
+  weight_inflation: 0.1
+  weight_viapoint: 1
+  weight_shortest_path: 0
+  weight_adapt_factor: 2
+  min_obstacle_dist_m: 0.5
+  inflation_dist_m: 0.6
+  obstacle_samples_per_segment: 1
+  check_feasibility: true
+  feasibility:
+    check_poses: 5
+    lookahead_m: 3
+    interpolation_step_m: 0.05
+    interpolation_step_rad: 0.05
+    velocity_tolerance: 0.1
+    turning_radius_tolerance: 0.05
+    check_turning_radius: true
+    collision_policy:
+      unknown_is_occupied: false
+      outside_is_occupied: true
+hybrid_astar:
+  steering_resolution: 0.3
+  arc_resolution: 0.5
+  max_arc_length_m: 1
+  allow_reverse: true
+  forward_weight: 1
+  backward_weight: 1
+  steering_weight: 0.5
+  steering_change_weight: 0.01
+  gear_switch_penalty: 0
+  heuristic: paper
+  heuristic_weight: 5
+  tie_breaking: 1.0001
+  xy_bin_m: 0.5
+  heading_bins: 72
+  collision_step_m: 0.05
+  goal_position_tolerance_m: 0.2
+  goal_heading_tolerance_rad: 0.1
+  analytic_shot_interval: 5
+  max_expansions: 20000
+  max_planning_time_s: 0.05
+  path_spacing_m: 0.1
+  record_search_tree: false
+collision_checker:
+  num_circles: 0
+  max_circle_excess_m: 0.05
+  safety_margin_m: 0
+smoother:
+  obstacle_weight: 0.5
+  curvature_weight: 0.3
+  path_weight: 0.2
+  resample_spacing_m: 0.3
+  curvature_tolerance: 1.05
+  clearance_slack_m: 0
+  curvature_weight_growth: 10
+  max_curvature_weight_increases: 3
+  max_num_iterations: 50
+  max_solver_time_s: 0.05
+  initial_trust_region_radius: 10
+  function_tolerance: 0.0001
+  gradient_tolerance: 1e-10
+  parameter_tolerance: 1e-08
+  linear_solver: sparse_normal_cholesky
+  obstacle_term: squared_field
+  obstacle_epsilon: 0.001
+  collision_check_step_m: 0
+  collision_policy:
+    unknown_is_occupied: false
+    outside_is_occupied: true
+goal_aligner:
+  enabled: true
+  intermediate_distance_m: 1
+  switch_radius_m: 0.1
+  activation_distance_m: 4
+  approach_in_reverse: false
+  goal_change_tolerance: 0.001
