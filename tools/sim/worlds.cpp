@@ -222,11 +222,13 @@ World MakeNarrowGapWorld(std::uint32_t seed, int pair, const NarrowGapWorldOptio
     }
   }
 
-  // Start/goal pairs at both ends.
-  const double ys[4][2] = {{0.25, 0.75}, {0.75, 0.25}, {0.4, 0.6}, {0.6, 0.4}};
+  // Start/goal pairs at both ends, each a few metres to one side of the gaps' heights, so that
+  // the straight line between them meets both walls close to (not through) the gaps.
+  const double offsets[4][2] = {{-2.5, 2.5}, {2.5, -2.5}, {-2.5, -2.5}, {2.5, 2.5}};
   const int p = ((pair % 4) + 4) % 4;
-  w.start = Pose2(2.5, o.height_m * ys[p][0], 0.0);
-  w.route = {Pose2(o.width_m - 2.5, o.height_m * ys[p][1], 0.0)};
+  auto clamp_y = [&o](double y) { return std::min(o.height_m - 2.0, std::max(2.0, y)); };
+  w.start = Pose2(2.5, clamp_y(gap_centres[0].y() + offsets[p][0]), 0.0);
+  w.route = {Pose2(o.width_m - 2.5, clamp_y(gap_centres[1].y() + offsets[p][1]), 0.0)};
 
   // Scattered round obstacles that keep more than the widest gap from everything else, so the
   // wall gaps stay the two narrowest.

@@ -108,8 +108,9 @@ struct NarrowGapWorldOptions {
 
 /// A world with two walls of obstacles across the arena, each with one gap whose width is
 /// drawn from [min_gap_m, max_gap_m] at a random height, and a few scattered round obstacles
-/// that keep clear of the gaps. `pair` (0..3) picks one of four start/goal pairs on the left
-/// and right ends. Deterministic for (seed, pair).
+/// that keep more than the widest gap from everything, so the wall gaps are the two narrowest.
+/// `pair` (0..3) picks one of four start/goal pairs on the left and right ends, each 2.5 m
+/// above or below the height of the gap nearest to it. Deterministic for (seed, pair).
 World MakeNarrowGapWorld(std::uint32_t seed, int pair, const NarrowGapWorldOptions& options = NarrowGapWorldOptions());
 
 /// Options of the goal-alignment world (DESIGN.md section 10, experiment 1).
