@@ -3,7 +3,7 @@
 //
 //   rteb_sim --world SPEC [--seed N] [--planner rteb|teb] [--options FILE.yaml]
 //            [--rate HZ] [--time-limit S] [--sensor-range M] [--no-gnss]
-//            [--json FILE] [--svg FILE] [--log-cycles] [--print-options]
+//            [--json FILE] [--svg FILE] [--log-cycles] [--verbose] [--print-options]
 //
 // SPEC: density:D | narrow:P | parking:L | map:FILE[:TEST]   (see tools/sim/scenario.hpp)
 #include <cstdio>
@@ -21,7 +21,7 @@ int Usage(const char* why) {
                "rteb_sim: %s\n"
                "usage: rteb_sim --world SPEC [--seed N] [--planner rteb|teb] [--options FILE.yaml]\n"
                "                [--rate HZ] [--time-limit S] [--sensor-range M] [--no-gnss]\n"
-               "                [--json FILE] [--svg FILE] [--log-cycles] [--print-options]\n"
+               "                [--json FILE] [--svg FILE] [--log-cycles] [--verbose] [--print-options]\n"
                "SPEC: density:D | narrow:P | parking:L | map:FILE[:TEST]\n",
                why);
   return 2;
@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
     } else if (a == "--svg") {
       if (!(v = value("--svg"))) return Usage("--svg needs a file");
       svg_path = v;
+    } else if (a == "--verbose") {
+      sim.verbose = true;
     } else if (a == "--log-cycles") {
       sim.record_cycles = true;
     } else if (a == "--print-options") {

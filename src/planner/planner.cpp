@@ -249,9 +249,13 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   const CollisionPolicy policy = options.teb.feasibility.collision_policy;
   const GoalAligner::Decision decision = aligner.Update(state.pose, final_goal);
   d.aligner_phase = decision.phase;
-  auto usable = [&](const Pose2& g) {
-    return grid->ContainsWorld(g.position()) && !FootprintCollides(*grid, options.footprint, g, policy);
+  // A local goal must be free for the band's exact check and for the recovery's conservative
+  // circle check, or a recovery towards it could never succeed.
+  const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);
+  auto is_free = [&](const Pose2& g) {
+    return !FootprintCollides(*grid, options.footprint, g, policy) && checker.IsFree(g);
   };
+  auto usable = [&](const Pose2& g) { return grid->ContainsWorld(g.position()) && is_free(g); };
   Pose2 local_goal;
   bool have_goal = false;
   // The goal aligner's pose comes first; then a recovered band's goal being held.
@@ -268,8 +272,8 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
     holding = false;
   }
   if (!have_goal) {
-    const long index = SelectLocalGoal(path, *grid, options.footprint, options.local_goal_margin_m,
-                                       options.local_goal_max_distance_m, policy);
+    const long index =
+        SelectLocalGoal(path, *grid, options.local_goal_margin_m, options.local_goal_max_distance_m, is_free);
     if (index < 0) {
       d.local_goal_ms = MsSince(t_goal);
       if (!grid->ContainsWorld(path.front().position()))
@@ -312,7 +316,6 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   // Recovery: hybrid A* -> smoother -> band reinitialised from the smoothed path.
   d.recovery_ran = true;
   const auto t_search = std::chrono::steady_clock::now();
-  const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);
   HybridAStarResult search = hybrid_astar.Plan(state.pose, local_goal, checker);
   d.hybrid_astar_ms = MsSince(t_search);
   d.hybrid_astar_status = search.status;

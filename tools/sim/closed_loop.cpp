@@ -113,6 +113,10 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     plan_ms.push_back(ms);
     run.last_message = plan.message;
+    if (sim.verbose)
+      std::fprintf(stderr, "t=%.1f pose (%.2f, %.2f, %.2f) goal (%.2f, %.2f) %s\n", t, estimate.x(), estimate.y(),
+                   estimate.theta(), plan.diagnostics.local_goal.x(), plan.diagnostics.local_goal.y(),
+                   plan.BriefReport().c_str());
     if (plan.diagnostics.recovery_ran) {
       ++m.recoveries;
       run.recovery_points.push_back(truth.position());

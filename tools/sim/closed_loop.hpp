@@ -34,6 +34,8 @@ struct SimOptions {
   std::uint32_t seed = 1;
   /// Keep every cycle's record (for JSON logs).
   bool record_cycles = false;
+  /// Print every cycle's PlanResult::BriefReport() to stderr.
+  bool verbose = false;
   /// Keep the band every N cycles for the picture (0: none).
   int band_every_n_cycles = 10;
 };

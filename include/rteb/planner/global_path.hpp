@@ -93,12 +93,12 @@ class RouteFollower {
 
 /// The paper's "variable-length feasible global path": the index of the farthest pose of
 /// `path` (walking from its start) that lies inside the local map — at least `margin_m` from
-/// its edge — and where the footprint is free in the map, stopping at `max_length_m` of path
-/// length. Returns -1 when no pose qualifies. The scan stops at the first pose that leaves
-/// the window, so a path that leaves and re-enters the window is cut where it first leaves.
-inline long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, const Footprint& footprint,
-                            double margin_m, double max_length_m,
-                            const CollisionPolicy& policy = CollisionPolicy()) {
+/// its edge — and where `is_free(pose)` holds, stopping at `max_length_m` of path length.
+/// Returns -1 when no pose qualifies. The scan stops at the first pose that leaves the window,
+/// so a path that leaves and re-enters the window is cut where it first leaves.
+template <typename IsFree>
+long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, double margin_m, double max_length_m,
+                     const IsFree& is_free) {
   long best = -1;
   double length = 0.0;
   const double margin_cells = margin_m / local_map.resolution();
@@ -109,9 +109,17 @@ inline long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_m
     if (g.x() < margin_cells || g.y() < margin_cells || g.x() > local_map.width() - margin_cells ||
         g.y() > local_map.height() - margin_cells)
       break;
-    if (!FootprintCollides(local_map, footprint, path[i], policy)) best = static_cast<long>(i);
+    if (is_free(path[i])) best = static_cast<long>(i);
   }
   return best;
+}
+
+/// SelectLocalGoal with the exact footprint check against the local map.
+inline long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, const Footprint& footprint,
+                            double margin_m, double max_length_m,
+                            const CollisionPolicy& policy = CollisionPolicy()) {
+  return SelectLocalGoal(path, local_map, margin_m, max_length_m,
+                         [&](const Pose2& p) { return !FootprintCollides(local_map, footprint, p, policy); });
 }
 
 }  // namespace rteb
