@@ -111,6 +111,26 @@ struct DistanceMap::Impl {
 
   float FieldOf(std::size_t p) const { return voronoi_internal::FieldOf(dist_m[p], voronoi.sqdist(p), field_params); }
 
+  // With OutsideMapPolicy::kFree, copies the values of the changed cells that lie on the grid's
+  // border into the adjacent ring cells (what FillRing does for the whole ring).
+  void RefreshRingNear(const std::vector<std::uint32_t>& changed_cells) {
+    const auto ustride = static_cast<std::uint32_t>(stride);
+    for (std::uint32_t p : changed_cells) {
+      const int x = static_cast<int>(p % ustride) - 1;
+      const int y = static_cast<int>(p / ustride) - 1;
+      if (x > 0 && y > 0 && x < w - 1 && y < h - 1) continue;
+      for (int ry = y - 1; ry <= y + 1; ++ry)
+        for (int rx = x - 1; rx <= x + 1; ++rx) {
+          if (InsideGrid(rx, ry) || rx < -1 || ry < -1 || rx > w || ry > h) continue;
+          // A ring cell copies its clamped inner cell; only (x, y)'s own ring cells do.
+          if (std::clamp(rx, 0, w - 1) != x || std::clamp(ry, 0, h - 1) != y) continue;
+          dist_m[Pad(rx, ry)] = dist_m[p];
+          field[Pad(rx, ry)] = field[p];
+        }
+    }
+  }
+  bool InsideGrid(int x, int y) const { return x >= 0 && y >= 0 && x < w && y < h; }
+
   void FillRing(std::vector<float>* a, float wall_value) const {
     float* v = a->data();
     auto src = [&](int x, int y) { return wall ? wall_value : v[Pad(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1))]; };
@@ -135,23 +155,13 @@ void DistanceMap::Impl::FinishVoronoiRow(int y, std::uint8_t* mark_a, const std:
   std::uint8_t* fv = voronoi.mutable_flags_data() + Pad(0, y);
   std::int32_t* col = column.data() + static_cast<std::size_t>(y) * w;
   const std::int32_t* below = y + 1 < h ? col + w : nullptr;
-  for (int x = 0; x < w; ++x) mark_a[x] = static_cast<std::uint8_t>(mark_a[x] | mark_b[x]);
+  voronoi_internal::OrMarks(mark_a, mark_b, w);
   if (options.prune_spurs) {
     const std::size_t p0 = Pad(0, y);
     for (int x = 0; x < w; ++x)
       if (mark_a[x] != 0) mark_a[x] = IsVoronoiCell(p0 + x, x, y) ? 1 : 0;
   }
-  if (below != nullptr) {
-    for (int x = 0; x < w; ++x) {
-      fv[x] = mark_a[x] != 0 ? kSite : 0;
-      col[x] = mark_a[x] != 0 ? y : below[x];
-    }
-  } else {
-    for (int x = 0; x < w; ++x) {
-      fv[x] = mark_a[x] != 0 ? kSite : 0;
-      col[x] = mark_a[x] != 0 ? y : kNoRow;
-    }
-  }
+  voronoi_internal::VoronoiSitesRow(mark_a, fv, below, col, w, y);
 }
 
 // The full pipeline in three sweeps over the rows, each row's data used while it is in cache:
@@ -471,9 +481,10 @@ Status DistanceMap::Update() {
   for (std::uint32_t p : m.changed_voronoi) m.field[p] = m.FieldOf(p);
   m.obstacles.ClearChangedFlags(m.changed_obstacles);
   m.voronoi.ClearChangedFlags(m.changed_voronoi);
-  if (!m.wall && (!m.changed_obstacles.empty() || !m.changed_voronoi.empty())) {
-    m.FillRing(&m.dist_m, 0.0f);
-    m.FillRing(&m.field, 1.0f);
+  if (!m.wall) {
+    // The ring copies the border cells: refresh it next to the changed border cells only.
+    m.RefreshRingNear(m.changed_obstacles);
+    m.RefreshRingNear(m.changed_voronoi);
   }
   m.last_changed = m.changed_obstacles.size();
   return Status::Ok();

@@ -80,6 +80,32 @@ RTEB_VORONOI_INLINE void VoronoiEdgesBody(const std::int32_t* __restrict sq_c, c
   }
 }
 
+RTEB_VORONOI_INLINE void OrMarksBody(std::uint8_t* __restrict mark, const std::uint8_t* __restrict other, int w) {
+  for (int x = 0; x < w; ++x) mark[x] = static_cast<std::uint8_t>(mark[x] | other[x]);
+}
+
+RTEB_VORONOI_INLINE void VoronoiSitesRowBody(const std::uint8_t* __restrict mark, std::uint8_t* __restrict flags,
+                                             const std::int32_t* __restrict below, std::int32_t* __restrict col, int w,
+                                             int y) {
+  if (below != nullptr) {
+    for (int x = 0; x < w; ++x) {
+      flags[x] = mark[x] != 0 ? kSite : 0;
+      col[x] = mark[x] != 0 ? y : below[x];
+    }
+  } else {
+    for (int x = 0; x < w; ++x) {
+      flags[x] = mark[x] != 0 ? kSite : 0;
+      col[x] = mark[x] != 0 ? y : kNoRow;
+    }
+  }
+}
+
+void OrMarksGeneric(std::uint8_t* mark, const std::uint8_t* other, int w) { OrMarksBody(mark, other, w); }
+void VoronoiSitesRowGeneric(const std::uint8_t* mark, std::uint8_t* flags, const std::int32_t* below,
+                            std::int32_t* col, int w, int y) {
+  VoronoiSitesRowBody(mark, flags, below, col, w, y);
+}
+
 void MarkObstacleRowGeneric(const CellState* cells, bool unknown_is_site, std::uint8_t* flags,
                             const std::int32_t* prev, std::int32_t* out, int w, int y) {
   MarkObstacleRowBody(cells, unknown_is_site, flags, prev, out, w, y);
@@ -94,6 +120,13 @@ void VoronoiEdgesGeneric(const std::int32_t* sq_c, const Label* lab_c, const std
 }
 
 #if RTEB_VORONOI_X86_DISPATCH
+__attribute__((target("avx2"))) void OrMarksAvx2(std::uint8_t* mark, const std::uint8_t* other, int w) {
+  OrMarksBody(mark, other, w);
+}
+__attribute__((target("avx2"))) void VoronoiSitesRowAvx2(const std::uint8_t* mark, std::uint8_t* flags,
+                                                         const std::int32_t* below, std::int32_t* col, int w, int y) {
+  VoronoiSitesRowBody(mark, flags, below, col, w, y);
+}
 __attribute__((target("avx2"))) void MarkObstacleRowAvx2(const CellState* cells, bool unknown_is_site,
                                                          std::uint8_t* flags, const std::int32_t* prev,
                                                          std::int32_t* out, int w, int y) {
@@ -181,6 +214,21 @@ float FieldOf(float d, std::int32_t vor_sq, const FieldParams& p) {
   const float num = (a * p.lambda) * dv;
   const float den = (p.lambda + d) * (has ? d + dv : 1.0f);
   return num / den;
+}
+
+void OrMarks(std::uint8_t* mark, const std::uint8_t* other, int w) {
+#if RTEB_VORONOI_X86_DISPATCH
+  if (HasAvx2()) return OrMarksAvx2(mark, other, w);
+#endif
+  OrMarksGeneric(mark, other, w);
+}
+
+void VoronoiSitesRow(const std::uint8_t* mark, std::uint8_t* flags, const std::int32_t* below, std::int32_t* col,
+                     int w, int y) {
+#if RTEB_VORONOI_X86_DISPATCH
+  if (HasAvx2()) return VoronoiSitesRowAvx2(mark, flags, below, col, w, y);
+#endif
+  VoronoiSitesRowGeneric(mark, flags, below, col, w, y);
 }
 
 void MarkObstacleRow(const CellState* cells, bool unknown_is_site, std::uint8_t* flags, const std::int32_t* prev,

@@ -55,6 +55,14 @@ void CombineColumnRow(const std::int32_t* stored, std::int32_t* running, const s
 void VoronoiEdges(const std::int32_t* sq_c, const Label* lab_c, const std::int32_t* sq_n, const Label* lab_n,
                   int count, int x0, int yc, int dx, int dy, std::uint8_t* mark_c, std::uint8_t* mark_n);
 
+/// mark[x] |= other[x].
+void OrMarks(std::uint8_t* mark, const std::uint8_t* other, int w);
+
+/// A row of Voronoi sites from its marks: flags[x] = kSite or 0, and the column pass from below,
+/// col[x] = y for a site, else below[x] (kNoRow when below is null: the last row).
+void VoronoiSitesRow(const std::uint8_t* mark, std::uint8_t* flags, const std::int32_t* below, std::int32_t* col,
+                     int w, int y);
+
 /// One row of d_obs in metres and of the field, from the squared distances of both transforms.
 void DistanceAndFieldRow(const std::int32_t* sq_obs, const std::int32_t* sq_vor, int w, const FieldParams& p,
                          float* dist, float* field);

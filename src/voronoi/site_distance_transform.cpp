@@ -213,6 +213,16 @@ __attribute__((target("avx2"))) bool WindowRowAvx2(std::int32_t* keys, const std
   const __m256i offset = _mm256_set1_epi32(kKeyOffset);
   const __m256i lanes_lo = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i lanes_hi = _mm256_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i low_mask = _mm256_set1_epi32(kKeyLowMask);
+  const __m256i minus_one = _mm256_set1_epi32(-1);
+  const __m256i width = _mm256_set1_epi32(w);
+  const __m256i row_y = _mm256_set1_epi32(y);
+  const __m256i low16 = _mm256_set1_epi32(0xFFFF);
+  const __m256i max_sq_v = _mm256_set1_epi32(max_sq);
+  const __m256i inf = _mm256_set1_epi32(kInfSq);
+  // A Label is {x, y} in 16 bits each: x in the low half of the little-endian 32-bit word.
+  static_assert(sizeof(Label) == 4, "labels are stored as one 32-bit word");
+  const __m256i none = _mm256_set1_epi32(static_cast<std::int32_t>(0x80008000u));
   alignas(32) std::int32_t best[kChunk];
   for (int x0 = 0; x0 < w; x0 += kChunk) {
     const std::int32_t* kc = keys + x0;
@@ -239,6 +249,24 @@ __attribute__((target("avx2"))) bool WindowRowAvx2(std::int32_t* keys, const std
       b1 = _mm256_min_epi32(b1, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(kl + 8)), left));
       b0 = _mm256_min_epi32(b0, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(kr)), right));
       b1 = _mm256_min_epi32(b1, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(kr + 8)), right));
+    }
+    if (n == kChunk) {
+      // Distance = key >> kKeyShift, column u = x + low bits - kKeyOffset, label row from the
+      // column pass (gathered; the row itself for the wall columns), capped cells to none.
+      const __m256i b[2] = {b0, b1};
+      for (int half = 0; half < 2; ++half) {
+        const int xh = x0 + 8 * half;
+        const __m256i d = _mm256_srai_epi32(b[half], kKeyShift);
+        const __m256i u = _mm256_add_epi32(_mm256_add_epi32(_mm256_set1_epi32(xh - kKeyOffset), lanes_lo),
+                                           _mm256_and_si256(b[half], low_mask));
+        const __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(u, minus_one), _mm256_cmpgt_epi32(width, u));
+        const __m256i ly = _mm256_mask_i32gather_epi32(row_y, nearest_row, u, inside, 4);
+        const __m256i label = _mm256_or_si256(_mm256_and_si256(u, low16), _mm256_slli_epi32(ly, 16));
+        const __m256i capped = _mm256_cmpgt_epi32(d, max_sq_v);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_d + xh), _mm256_blendv_epi8(d, inf, capped));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_l + xh), _mm256_blendv_epi8(label, none, capped));
+      }
+      continue;
     }
     _mm256_store_si256(reinterpret_cast<__m256i*>(best), b0);
     _mm256_store_si256(reinterpret_cast<__m256i*>(best + 8), b1);
@@ -336,16 +364,46 @@ void SiteDistanceTransform::SolveRowEnvelope(int y, const std::int32_t* nearest_
   }
 }
 
+// A 4-ary min-heap on the key (shallower than a binary one: fewer moves per push and pop).
 void SiteDistanceTransform::Push(std::int32_t key, std::uint32_t p) {
+  std::size_t i = heap_.size();
   heap_.push_back(Entry{key, p});
-  std::push_heap(heap_.begin(), heap_.end(), [](const Entry& a, const Entry& b) { return a.key > b.key; });
+  Entry* h = heap_.data();
+  while (i > 0) {
+    const std::size_t parent = (i - 1) >> 2;
+    if (h[parent].key <= key) break;
+    h[i] = h[parent];
+    i = parent;
+  }
+  h[i] = Entry{key, p};
 }
 
 SiteDistanceTransform::Entry SiteDistanceTransform::Pop() {
-  std::pop_heap(heap_.begin(), heap_.end(), [](const Entry& a, const Entry& b) { return a.key > b.key; });
-  const Entry e = heap_.back();
+  Entry* h = heap_.data();
+  const Entry top = h[0];
+  const Entry last = heap_.back();
   heap_.pop_back();
-  return e;
+  const std::size_t n = heap_.size();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    const std::size_t c = 4 * i + 1;
+    if (c >= n) break;
+    std::size_t best = c;
+    std::int32_t best_key = h[c].key;
+    const std::size_t end = std::min(c + 4, n);
+    for (std::size_t j = c + 1; j < end; ++j) {
+      if (h[j].key < best_key) {
+        best_key = h[j].key;
+        best = j;
+      }
+    }
+    if (best_key >= last.key) break;
+    h[i] = h[best];
+    i = best;
+  }
+  h[i] = last;
+  return top;
 }
 
 void SiteDistanceTransform::AddSite(int x, int y) {
@@ -416,16 +474,24 @@ void SiteDistanceTransform::Lower(std::uint32_t p, std::vector<std::uint32_t>* c
   const Label o = label_[p];
   const int px = static_cast<int>(p % static_cast<std::uint32_t>(stride_)) - 1;
   const int py = static_cast<int>(p / static_cast<std::uint32_t>(stride_)) - 1;
+  // p's offset from its site; |offset| <= 32001 per axis, so squares and sums fit in int64.
+  const std::int64_t ox = px - o.x;
+  const std::int64_t oy = py - o.y;
   for (int k = 0; k < 8; ++k) {
     const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(p) + offsets_[k]);
     if (flags_[n] & (kRing | kRaise)) continue;
-    const std::int64_t d = Sq(px + kDx[k] - o.x) + Sq(py + kDy[k] - o.y);
-    if (Better(d, o, sqdist_[n], label_[n]) && d <= max_sqdist_) {
-      sqdist_[n] = static_cast<std::int32_t>(d);
-      label_[n] = o;
-      Push(sqdist_[n], n);
-      MarkChanged(n, changed);
+    const std::int64_t d = Sq(ox + kDx[k]) + Sq(oy + kDy[k]);
+    const std::int32_t cur = sqdist_[n];
+    if (d > cur) continue;  // the common case: no improvement
+    if (d == cur) {
+      const Label l = label_[n];
+      if (!(o.x < l.x || (o.x == l.x && o.y < l.y))) continue;
     }
+    if (d > max_sqdist_) continue;
+    sqdist_[n] = static_cast<std::int32_t>(d);
+    label_[n] = o;
+    Push(sqdist_[n], n);
+    MarkChanged(n, changed);
   }
 }
 

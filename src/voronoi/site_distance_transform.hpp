@@ -149,7 +149,7 @@ class SiteDistanceTransform {
   std::vector<std::int32_t> sqdist_;
   std::vector<Label> label_;
   std::vector<std::uint8_t> flags_;
-  std::vector<Entry> heap_;                  // binary min-heap on key
+  std::vector<Entry> heap_;                  // 4-ary min-heap on key
   std::vector<std::uint32_t> pending_;       // cells touched by AddSite/RemoveSite
   // Scratch for FullBuild / SolveRow.
   std::vector<std::int32_t> column_site_row_;  // per inner cell: nearest site row at or above it

@@ -1,4 +1,5 @@
 // Incremental updates (Occupy / Clear / ExchangeObstacles + Update) against the full rebuild.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -151,6 +152,46 @@ TEST(DistanceMapIncremental, RemovingEverythingAndRestoring) {
     ASSERT_TRUE(map.Clear({40, 40}).ok());
     ASSERT_TRUE(map.Update().ok());
     EXPECT_DOUBLE_EQ(map.ObstacleDistance(41, 41), before);
+  }
+}
+
+// With the free outside policy the ring around the grid copies the border cells; the update
+// refreshes it only next to changed border cells. Changes at and near the border, then every ring
+// cell must still equal its border cell.
+TEST(DistanceMapIncremental, RingFollowsBorderChanges) {
+  OccupancyGrid g = RandomBlocks(61, 0.1, 5, 2, 6);
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(g).ok());
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> pos(0, 60), edge(0, 3), depth(0, 2);
+  for (int batch = 0; batch < 60; ++batch) {
+    std::vector<CellIndex> added, removed;
+    for (int k = 0; k < 4; ++k) {
+      const int t = pos(rng), d = depth(rng);
+      const int e = edge(rng);
+      const CellIndex c = e == 0 ? CellIndex{d, t} : e == 1 ? CellIndex{60 - d, t} : e == 2 ? CellIndex{t, d} : CellIndex{t, 60 - d};
+      if (g.At(c.x, c.y) == CellState::kOccupied) {
+        g.Set(c.x, c.y, CellState::kFree);
+        removed.push_back(c);
+      } else {
+        g.Set(c.x, c.y, CellState::kOccupied);
+        added.push_back(c);
+      }
+    }
+    ASSERT_TRUE(map.ExchangeObstacles(added, removed).ok());
+    ASSERT_TRUE(map.Update().ok());
+    // Every ring cell holds its nearest border cell's value (what a full build writes).
+    int bad = 0;
+    for (int y = -1; y <= 61; ++y)
+      for (int x = -1; x <= 61; ++x) {
+        if (x >= 0 && y >= 0 && x <= 60 && y <= 60) continue;
+        const int cx = std::clamp(x, 0, 60), cy = std::clamp(y, 0, 60);
+        bad += map.FieldValue(x, y) != map.FieldValue(cx, cy);
+        const Eigen::Vector2d ring = g.GridToWorld({x + 0.5, y + 0.5});
+        const Eigen::Vector2d border = g.GridToWorld({cx + 0.5, cy + 0.5});
+        bad += map.ObstacleDistanceAt(ring.x(), ring.y()) != map.ObstacleDistanceAt(border.x(), border.y());
+      }
+    ASSERT_EQ(bad, 0) << "batch " << batch << " added " << added.size() << " removed " << removed.size();
   }
 }
 
