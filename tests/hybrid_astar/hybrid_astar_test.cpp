@@ -39,6 +39,10 @@ struct World {
 };
 
 Planned PlanIn(const World& w, HybridAStar::Options options = HybridAStar::Options()) {
+  // These tests check what the search finds, not how fast: a wall-clock budget would make them
+  // depend on the machine's load (Debug and sanitizer builds run many times slower). The
+  // expansion budget still bounds them; the budget tests set their own limits.
+  if (options.max_planning_time_s == HybridAStar::Options().max_planning_time_s) options.max_planning_time_s = 120.0;
   HybridAStar planner(w.scenario.vehicle.model, options);
   return {planner.Plan(w.scenario.start, w.scenario.goal, *w.checker), options};
 }

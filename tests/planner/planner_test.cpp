@@ -57,6 +57,15 @@ struct ClosedLoop {
   }
 };
 
+// The planner's defaults bound hybrid A* and the smoother by wall-clock time (a control cycle).
+// Tests must not depend on the machine's speed (Debug and sanitizer builds are many times
+// slower), so they bound them by expansions and iterations only.
+PlannerOptions Deterministic(PlannerOptions o = PlannerOptions()) {
+  o.hybrid_astar.max_planning_time_s = 120.0;
+  o.smoother.max_solver_time_s = 60.0;
+  return o;
+}
+
 OccupancyGrid WallWithSideOpening() {
   OccupancyGrid map(300, 200, 0.1);
   for (int y = 0; y < 200; ++y) {
@@ -111,7 +120,7 @@ TEST(PlannerOptions, YamlRoundTripAndErrors) {
 
 TEST(Planner, OpenSpaceStraightRouteWithoutRecovery) {
   const OccupancyGrid map(200, 200, 0.1);
-  ClosedLoop loop(PlannerOptions(), Pose2(2.0, 10.0, 0.0), {Pose2(17.0, 10.0, 0.0)});
+  ClosedLoop loop(Deterministic(), Pose2(2.0, 10.0, 0.0), {Pose2(17.0, 10.0, 0.0)});
   const bool reached = loop.Run(map, 200);
   EXPECT_TRUE(reached) << loop.last.BriefReport();
   EXPECT_EQ(loop.recoveries, 0);
@@ -123,14 +132,14 @@ TEST(Planner, RecoveryPassesAWallOpeningThatPlainTebCannot) {
   const Pose2 start(2.0, 10.0, 0.0);
   const std::vector<Pose2> route = {Pose2(26.0, 10.0, 0.0)};
 
-  ClosedLoop rteb(PlannerOptions(), start, route);
+  ClosedLoop rteb(Deterministic(), start, route);
   const bool reached = rteb.Run(map, 600);
   EXPECT_TRUE(reached) << rteb.last.BriefReport();
   EXPECT_GT(rteb.recoveries, 0);
   EXPECT_FALSE(rteb.collided);
   RecordProperty("rteb_recoveries", rteb.recoveries);
 
-  PlannerOptions plain;
+  PlannerOptions plain = Deterministic();
   plain.recovery_enabled = false;
   ClosedLoop teb(plain, start, route);
   const bool teb_reached = teb.Run(map, 600);
@@ -143,7 +152,7 @@ TEST(Planner, RecoveryPassesAWallOpeningThatPlainTebCannot) {
 }
 
 PlannerOptions ParkingOptions(bool aligner) {
-  PlannerOptions o;
+  PlannerOptions o = Deterministic();
   o.goal_aligner.enabled = aligner;
   o.goal_aligner.approach_in_reverse = true;  // pull up ahead of the slot, then back in
   o.teb.min_obstacle_dist_m = 0.1;
