@@ -4,12 +4,16 @@
 //   BM_TebOptimize/N        cold start (fresh optimiser: straight-line band, problem build)
 //   BM_TebOptimizeWarm/50   the second cycle of a warm-started band (robot 0.1 s further on)
 //   BM_TebLinearSolver/<s>  BM_TebOptimize/50 with each Ceres linear solver
+//   BM_TebRecovery/straight, /path  the two optimisations of BM_PlannerCycle/recovery
+//                           (benchmarks/planner): the cold straight band through the wall and the
+//                           band initialised from the planner's smoothed recovery path
 #include <cmath>
 #include <memory>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "rteb/planner/planner.hpp"
 #include "rteb/teb/teb_optimizer.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "teb_scenarios.hpp"
@@ -116,6 +120,63 @@ void BM_TebOptimizeWarm(benchmark::State& state) {
   totals.Report(state);
 }
 BENCHMARK(BM_TebOptimizeWarm)->Arg(50)->Unit(benchmark::kMillisecond);
+
+// The planner benchmark's recovery world: a wall across the straight route with a 2.5 m opening
+// off to the side; the recovery path comes from one rteb::Planner cycle.
+struct RecoveryWorld {
+  OccupancyGrid grid{200, 200, 0.1};
+  DistanceMap map;
+  Pose2 start{6.0, 10.0, 0.0};
+  Pose2 goal;
+  Path path;
+  TebOptions options;
+  RecoveryWorld() {
+    for (int y = 0; y < 200; ++y) {
+      if (y >= 135 && y < 160) continue;
+      for (int x = 90; x < 100; ++x) grid.Set(x, y, CellState::kOccupied);
+    }
+    if (!map.Build(grid).ok()) std::abort();
+    Planner planner;
+    RobotState robot;
+    robot.pose = start;
+    const PlanResult r = planner.Plan(robot, {start, Pose2(17.0, 10.0, 0.0)}, grid);
+    if (r.status != PlanStatus::kRecovered) std::abort();
+    goal = r.diagnostics.local_goal;
+    path = r.recovery_path;
+    options = planner.options().teb;
+    options.model = planner.options().vehicle;
+    options.footprint = planner.options().footprint;
+  }
+  TebRequest Request(bool with_path) const {
+    TebRequest r;
+    r.start = start;
+    r.goal = goal;
+    r.clearance = &map.DistanceField();
+    r.grid = &grid;
+    if (with_path) r.initial_path = &path;
+    return r;
+  }
+};
+
+const RecoveryWorld& TheRecoveryWorld() {
+  static const RecoveryWorld world;
+  return world;
+}
+
+void BM_TebRecovery(benchmark::State& state, bool with_path) {
+  const RecoveryWorld& w = TheRecoveryWorld();
+  const TebRequest request = w.Request(with_path);
+  Totals totals;
+  for (auto _ : state) {
+    TebOptimizer opt(w.options);
+    const TebSummary s = opt.Optimize(request);
+    benchmark::DoNotOptimize(s.final_cost);
+    totals.Add(s);
+  }
+  totals.Report(state);
+}
+BENCHMARK_CAPTURE(BM_TebRecovery, straight, false)->Name("BM_TebRecovery/straight")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TebRecovery, path, true)->Name("BM_TebRecovery/path")->Unit(benchmark::kMillisecond);
 
 void RegisterLinearSolvers() {
   const TebLinearSolver solvers[] = {
