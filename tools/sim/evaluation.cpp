@@ -577,7 +577,7 @@ int ParallelFor(int n, int threads, const std::function<void(int)>& fn, const st
   return ran.load();
 }
 
-void ComputeReferences(const EvalConfig& config, ExperimentPlan* plan) {
+void ComputeReferences(const EvalConfig& config, ExperimentPlan* plan, const std::atomic<bool>* stop) {
   if (plan->options.empty()) return;
   const PlannerOptions options = plan->options.front();  // vehicle and footprint are the same for all
   std::mutex mutex;
@@ -592,7 +592,7 @@ void ComputeReferences(const EvalConfig& config, ExperimentPlan* plan) {
     }
     std::lock_guard<std::mutex> lock(mutex);
     progress.Update(++done, -1);
-  });
+  }, stop);
   progress.Finish(done, -1);
 }
 
@@ -997,10 +997,11 @@ int RunEvaluationCli(const std::vector<std::string>& args, const std::atomic<boo
     std::fprintf(stderr, "rteb_eval: cannot write '%s'\n", (out_dir / "runs.jsonl").string().c_str());
     return 1;
   }
-  std::fprintf(stderr, "rteb_eval: %s, %zu worlds, %zu runs, %d job%s, output %s\n", ToString(config.experiment),
-               plan.cases.size(), plan.jobs.size(), config.jobs, config.jobs == 1 ? "" : "s", out_dir.string().c_str());
+  std::fprintf(stderr, "rteb_eval: %s, %zu world%s, %zu runs, %d job%s, output %s\n", ToString(config.experiment),
+               plan.cases.size(), plan.cases.size() == 1 ? "" : "s", plan.jobs.size(), config.jobs,
+               config.jobs == 1 ? "" : "s", out_dir.string().c_str());
 
-  ComputeReferences(config, &plan);
+  ComputeReferences(config, &plan, stop);
 
   std::vector<EvalRunResult> invalid_results;
   for (std::size_t c = 0; c < plan.cases.size(); ++c) {

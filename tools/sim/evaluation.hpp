@@ -150,8 +150,9 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config);
 /// `stop` (may be null) stops handing out new indices once true. Returns how many ran.
 int ParallelFor(int n, int threads, const std::function<void(int)>& fn, const std::atomic<bool>* stop = nullptr);
 
-/// Computes every case's reference (in parallel, config.jobs threads).
-void ComputeReferences(const EvalConfig& config, ExperimentPlan* plan);
+/// Computes every case's reference (in parallel, config.jobs threads); `stop` (may be null)
+/// skips the searches not yet started once true.
+void ComputeReferences(const EvalConfig& config, ExperimentPlan* plan, const std::atomic<bool>* stop = nullptr);
 
 /// The result of one job (or of an invalid case, which has no run).
 struct EvalRunResult {
