@@ -37,6 +37,11 @@ void BM_Smoother(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(input.size());
   state.counters["lm_iterations"] = summary.iterations;
   state.counters["solver_ms"] = summary.solver_time_s * 1e3;
+  // The quality of the result, so that a faster setting is not bought with a worse path: J
+  // before/after (the paper's weights) and the largest |kappa| after, 1/m (kappa_max 0.597).
+  state.counters["J_in"] = summary.initial_cost.total();
+  state.counters["J_out"] = summary.final_cost.total();
+  state.counters["max_kappa_out"] = summary.max_curvature_out;
   state.SetLabel(rteb::ToString(summary.status));
 }
 BENCHMARK(BM_Smoother)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);

@@ -243,6 +243,14 @@ struct SolveResult {
   std::string message;
 };
 
+// The solver's curvature hinge is smoothed over +-2 % of kappa_max (si::SmoothHinge): C^1, so
+// that Gauss–Newton sees a point's curvature term before the point crosses kappa_max, and exact
+// outside that band. Measured on BM_Smoother/100 (hybrid A*'s max-steering arcs sit exactly at
+// kappa_max): 79 -> 20 LM iterations, 4.2 -> 1.3 ms, J 0.300 -> 0.298. Wider bands (5 % .. 100 %)
+// were slower on some of the benchmark sizes and, from 30 %, bend the optimum enough that the
+// corridor zig-zag and u_turn tests fail. J, the guard and the summary use the exact hinge.
+constexpr double kCurvatureHingeMargin = 0.02;
+
 // Solves one segment's problem from `x` (2 doubles per point, the two ends held constant) with
 // the given curvature weight; `x` receives the solution.
 SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const Smoother::Options& o,
@@ -255,17 +263,18 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   problem.SetParameterBlockConstant(v);
   problem.SetParameterBlockConstant(v + 2 * (n - 1));
   const bool squared = o.obstacle_term == SmootherObstacleTerm::kSquaredField;
+  const double margin = kCurvatureHingeMargin * kappa_max;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     problem.AddResidualBlock(new si::PointCost(field, o.obstacle_weight, squared, o.obstacle_epsilon, curvature_weight,
-                                               kappa_max, o.path_weight),
+                                               kappa_max, o.path_weight, margin),
                              nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
   }
   if (curvature_weight > 0.0) {
     problem.AddResidualBlock(new si::EndHeadingCost(start.points.front(), MotionHeading(start.start_pose, start.direction),
-                                                    true, curvature_weight, kappa_max),
+                                                    true, curvature_weight, kappa_max, margin),
                              nullptr, v + 2);
     problem.AddResidualBlock(new si::EndHeadingCost(start.points.back(), MotionHeading(start.end_pose, start.direction),
-                                                    false, curvature_weight, kappa_max),
+                                                    false, curvature_weight, kappa_max, margin),
                              nullptr, v + 2 * (n - 2));
   }
   ceres::Solver::Options so;

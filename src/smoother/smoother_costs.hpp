@@ -30,6 +30,27 @@ inline Eigen::Vector2d AngleGradient(const Eigen::Vector2d& u) {
   return Eigen::Vector2d(-u.y(), u.x()) / u.squaredNorm();
 }
 
+// The curvature hinge max(0, e) of the excess e = kappa - kappa_max, smoothed over
+// [-margin, margin] so that it is C^1 (margin > 0): 0 below -margin, (e + margin)^2 / (4 margin)
+// inside, e above margin; `slope` receives its derivative. margin = 0 is the exact hinge.
+inline double SmoothHinge(double e, double margin, double* slope) {
+  if (margin <= 0.0) {
+    *slope = e > 0.0 ? 1.0 : 0.0;
+    return e > 0.0 ? e : 0.0;
+  }
+  if (e <= -margin) {
+    *slope = 0.0;
+    return 0.0;
+  }
+  if (e >= margin) {
+    *slope = 1.0;
+    return e;
+  }
+  const double t = e + margin;
+  *slope = t / (2.0 * margin);
+  return t * t / (4.0 * margin);
+}
+
 // The discrete curvature at p1 of the polyline p0, p1, p2: |turn angle| over the mean of the
 // two segment lengths, 1/m (0 for a degenerate segment).
 inline double PointCurvature(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2) {
@@ -102,7 +123,10 @@ class ObstacleCost final : public ceres::SizedCostFunction<1, 2> {
 // paper's curvature term, DESIGN.md section 5).
 class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
  public:
-  CurvatureCost(double weight, double max_curvature) : scale_(std::sqrt(2.0 * weight)), kappa_max_(max_curvature) {}
+  // margin > 0 replaces the hinge by SmoothHinge (the solver's C^1 surrogate, see
+  // docs/smoother.md); 0 is the exact hinge of J.
+  CurvatureCost(double weight, double max_curvature, double margin = 0.0)
+      : scale_(std::sqrt(2.0 * weight)), kappa_max_(max_curvature), margin_(margin) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const Eigen::Vector2d p0(parameters[0][0], parameters[0][1]);
@@ -110,21 +134,23 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
     const Eigen::Vector2d p2(parameters[2][0], parameters[2][1]);
     const Eigen::Vector2d u = p1 - p0, v = p2 - p1;
     const double lu = u.norm(), lv = v.norm();
-    double excess = 0.0;
+    double slope = 0.0, hinge = 0.0;
     double dtheta = 0.0, len = 0.0;
-    if (lu >= kMinSegmentLength && lv >= kMinSegmentLength) {
+    const bool defined = lu >= kMinSegmentLength && lv >= kMinSegmentLength;
+    if (defined) {
       dtheta = TurnAngle(u, v);
       len = 0.5 * (lu + lv);
-      excess = std::abs(dtheta) / len - kappa_max_;
+      hinge = SmoothHinge(std::abs(dtheta) / len - kappa_max_, margin_, &slope);
     }
-    residuals[0] = excess > 0.0 ? scale_ * excess : 0.0;
+    residuals[0] = scale_ * hinge;
     if (jacobians == nullptr) return true;
     Eigen::Vector2d dku = Eigen::Vector2d::Zero(), dkv = Eigen::Vector2d::Zero();
-    if (excess > 0.0) {
+    if (defined && slope > 0.0) {
       const double sign = dtheta >= 0.0 ? 1.0 : -1.0;
+      const double s = scale_ * slope;
       // dtheta = phi(v) - phi(u); len = (|u| + |v|) / 2.
-      dku = scale_ * (-sign * AngleGradient(u) / len - std::abs(dtheta) / (len * len) * (0.5 * u / lu));
-      dkv = scale_ * (sign * AngleGradient(v) / len - std::abs(dtheta) / (len * len) * (0.5 * v / lv));
+      dku = s * (-sign * AngleGradient(u) / len - std::abs(dtheta) / (len * len) * (0.5 * u / lu));
+      dkv = s * (sign * AngleGradient(v) / len - std::abs(dtheta) / (len * len) * (0.5 * v / lv));
     }
     const Eigen::Vector2d d0 = -dku, d1 = dku - dkv, d2 = dkv;
     const Eigen::Vector2d* d[3] = {&d0, &d1, &d2};
@@ -140,6 +166,7 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
  private:
   double scale_;
   double kappa_max_;
+  double margin_;
 };
 
 // J_cur at a fixed end of a segment (start, goal or cusp), whose heading is held: the chord to
@@ -150,28 +177,30 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
 class EndHeadingCost final : public ceres::SizedCostFunction<1, 2> {
  public:
   EndHeadingCost(const Eigen::Vector2d& fixed_point, double motion_heading_rad, bool at_segment_start,
-                 double weight, double max_curvature)
+                 double weight, double max_curvature, double margin = 0.0)
       : q_(fixed_point),
         psi_(motion_heading_rad),
         at_start_(at_segment_start),
         scale_(std::sqrt(2.0 * weight)),
-        kappa_max_(max_curvature) {}
+        kappa_max_(max_curvature),
+        margin_(margin) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const Eigen::Vector2d p(parameters[0][0], parameters[0][1]);
     const Eigen::Vector2d u = at_start_ ? Eigen::Vector2d(p - q_) : Eigen::Vector2d(q_ - p);
     const double l = u.norm();
-    double excess = 0.0, delta = 0.0;
-    if (l >= kMinSegmentLength) {
+    double slope = 0.0, hinge = 0.0, delta = 0.0;
+    const bool defined = l >= kMinSegmentLength;
+    if (defined) {
       delta = AngleDiff(std::atan2(u.y(), u.x()), psi_);
-      excess = 2.0 * std::abs(delta) / l - kappa_max_;
+      hinge = SmoothHinge(2.0 * std::abs(delta) / l - kappa_max_, margin_, &slope);
     }
-    residuals[0] = excess > 0.0 ? scale_ * excess : 0.0;
+    residuals[0] = scale_ * hinge;
     if (jacobians != nullptr && jacobians[0] != nullptr) {
       Eigen::Vector2d du = Eigen::Vector2d::Zero();
-      if (excess > 0.0) {
+      if (defined && slope > 0.0) {
         const double sign = delta >= 0.0 ? 1.0 : -1.0;
-        du = scale_ * (2.0 * sign * AngleGradient(u) / l - 2.0 * std::abs(delta) / (l * l) * (u / l));
+        du = scale_ * slope * (2.0 * sign * AngleGradient(u) / l - 2.0 * std::abs(delta) / (l * l) * (u / l));
       }
       const Eigen::Vector2d dp = at_start_ ? du : Eigen::Vector2d(-du);
       jacobians[0][0] = dp.x();
@@ -186,6 +215,7 @@ class EndHeadingCost final : public ceres::SizedCostFunction<1, 2> {
   bool at_start_;
   double scale_;
   double kappa_max_;
+  double margin_;
 };
 
 // J_path at an interior point p1: r = sqrt(2 w) (p0 - 2 p1 + p2), whose squared norm is
@@ -219,9 +249,9 @@ class PathCost final : public ceres::SizedCostFunction<2, 2, 2, 2> {
 class PointCost final : public ceres::SizedCostFunction<4, 2, 2, 2> {
  public:
   PointCost(const Field2D& field, double obstacle_weight, bool squared_obstacle, double obstacle_epsilon,
-            double curvature_weight, double max_curvature, double path_weight)
+            double curvature_weight, double max_curvature, double path_weight, double curvature_margin = 0.0)
       : obstacle_(field, obstacle_weight, squared_obstacle, obstacle_epsilon),
-        curvature_(curvature_weight, max_curvature),
+        curvature_(curvature_weight, max_curvature, curvature_margin),
         path_(path_weight) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {

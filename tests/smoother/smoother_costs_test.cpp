@@ -230,5 +230,54 @@ TEST(SmootherCosts, SmootherCostEqualsHalfSumOfSquaredResiduals) {
   }
 }
 
+// The solver's C^1 surrogate of the hinge: exact outside [-margin, margin], continuous with a
+// continuous slope at both ends of the band, and never below the exact hinge.
+TEST(SmootherCosts, SmoothHingeIsC1AndExactOutsideItsBand) {
+  const double m = 0.012;
+  double slope = 0.0;
+  EXPECT_EQ(si::SmoothHinge(-0.5, m, &slope), 0.0);
+  EXPECT_EQ(slope, 0.0);
+  EXPECT_EQ(si::SmoothHinge(0.3, m, &slope), 0.3);
+  EXPECT_EQ(slope, 1.0);
+  EXPECT_EQ(si::SmoothHinge(0.3, 0.0, &slope), 0.3);
+  EXPECT_EQ(si::SmoothHinge(-1e-9, 0.0, &slope), 0.0);
+  for (double edge : {-m, m}) {
+    double s_in = 0.0, s_out = 0.0;
+    const double inside = si::SmoothHinge(edge * (1.0 - 1e-9), m, &s_in);
+    const double outside = si::SmoothHinge(edge * (1.0 + 1e-9), m, &s_out);
+    EXPECT_NEAR(inside, outside, 1e-9);
+    EXPECT_NEAR(s_in, s_out, 1e-6);
+  }
+  for (double e = -2.0 * m; e <= 2.0 * m; e += m / 16.0) {
+    const double h = si::SmoothHinge(e, m, &slope);
+    EXPECT_GE(h, std::max(0.0, e) - 1e-15) << e;
+    double sp = 0.0, sm = 0.0;
+    const double numeric = (si::SmoothHinge(e + 1e-7, m, &sp) - si::SmoothHinge(e - 1e-7, m, &sm)) / 2e-7;
+    EXPECT_NEAR(slope, numeric, 1e-5) << e;  // at the band edges h / (8 m) ~ 1e-6
+  }
+}
+
+TEST(SmootherCosts, SmoothedCurvatureJacobiansMatchNumericInsideTheBand) {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double margin = 0.2;  // wide, so that many samples fall inside the band
+  const si::CurvatureCost cost(0.3, 0.6, margin);
+  const si::EndHeadingCost end(Eigen::Vector2d(1.0, 2.0), 0.4, true, 0.3, 0.6, margin);
+  int in_band = 0;
+  for (int k = 0; k < 200; ++k) {
+    double p0[2] = {0.0 + 0.1 * u(rng), 0.0 + 0.1 * u(rng)};
+    double p1[2] = {0.5 + 0.1 * u(rng), 0.0 + 0.1 * u(rng)};
+    double p2[2] = {1.0 + 0.3 * u(rng), 0.5 * u(rng)};
+    const double e = si::PointCurvature({p0[0], p0[1]}, {p1[0], p1[1]}, {p2[0], p2[1]}) - 0.6;
+    if (std::abs(std::abs(e) - margin) < 0.02) continue;  // the band's edges (C^1, not C^2)
+    in_band += std::abs(e) < margin;
+    ExpectJacobiansMatch(cost, {p0, p1, p2});
+    double q[2] = {1.6 + 0.4 * u(rng), 2.0 + 0.6 * u(rng)};
+    const double ee = si::EndCurvature(0.4, Eigen::Vector2d(q[0] - 1.0, q[1] - 2.0)) - 0.6;
+    if (std::abs(std::abs(ee) - margin) > 0.02) ExpectJacobiansMatch(end, {q});
+  }
+  EXPECT_GT(in_band, 10);
+}
+
 }  // namespace
 }  // namespace rteb
