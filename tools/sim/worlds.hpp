@@ -121,8 +121,9 @@ struct ParkingWorldOptions {
   /// Parked boxes, metres.
   double parked_length_m = 2.0;
   double parked_width_m = 1.0;
-  /// How far behind the goal (along x) the robot starts, metres.
-  double start_behind_m = 5.0;
+  /// How far behind the goal (along x) the robot starts, metres: close, so that the lateral
+  /// displacement has to be made up by manoeuvring rather than by a long S-curve.
+  double start_behind_m = 2.0;
 };
 
 /// The parallel-parking layout: a curb wall, two parked boxes with a slot between them, the
