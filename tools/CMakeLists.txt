@@ -9,7 +9,7 @@ target_link_libraries(rteb_sim PRIVATE rteb_sim_lib)
 
 # rteb_map_info: what a map file holds, and whether the MRPB start/goal poses are free.
 add_executable(rteb_map_info rteb_map_info.cpp)
-target_link_libraries(rteb_map_info PRIVATE rteb::core)
+target_link_libraries(rteb_map_info PRIVATE rteb_sim_lib)
 
 # rteb_eval: the paper's experiments (tools/sim/evaluation.*), results as Markdown, CSV, JSON, SVG.
 target_sources(rteb_sim_lib PRIVATE sim/evaluation.cpp)

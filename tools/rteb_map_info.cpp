@@ -4,40 +4,14 @@
 //
 //   rteb_map_info MAP [MAP...]
 #include <cstdio>
-#include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include <rteb/core.hpp>
 
+#include "scenario.hpp"
+
 namespace {
-
-struct PosePair {
-  rteb::Pose2 start, goal;
-};
-
-// Reads `initial_pose_x/y/a` and `goal_pose_x/y/a` launch-file lines, one block per test.
-std::vector<PosePair> ReadMrpbConfig(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<PosePair> pairs;
-  const std::regex line_re("name=\"(initial|goal)_pose_([xya])\"\\s+default=\"([-0-9.eE+]+)\"");
-  double v[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  int seen = 0;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::smatch m;
-    if (!std::regex_search(line, m, line_re)) continue;
-    const int which = m[1] == "initial" ? 0 : 1;
-    const int axis = m[2] == "x" ? 0 : (m[2] == "y" ? 1 : 2);
-    v[which][axis] = std::stod(m[3]);
-    if (++seen == 6) {
-      pairs.push_back({rteb::Pose2(v[0][0], v[0][1], v[0][2]), rteb::Pose2(v[1][0], v[1][1], v[1][2])});
-      seen = 0;
-    }
-  }
-  return pairs;
-}
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -69,14 +43,16 @@ int main(int argc, char** argv) {
                 100.0 * g.Count(rteb::CellState::kOccupied) / g.size(),
                 100.0 * g.Count(rteb::CellState::kUnknown) / g.size());
     const std::string config = path.substr(0, path.find_last_of('/') + 1) + "config.txt";
-    const auto pairs = ReadMrpbConfig(config);
+    const auto read = rteb::sim::ReadMrpbConfig(config);
+    const std::vector<std::pair<rteb::Pose2, rteb::Pose2>> pairs =
+        read ? read.value() : std::vector<std::pair<rteb::Pose2, rteb::Pose2>>();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const bool s_hit = rteb::FootprintCollides(g, body, pairs[k].start);
-      const bool g_hit = rteb::FootprintCollides(g, body, pairs[k].goal);
+      const bool s_hit = rteb::FootprintCollides(g, body, pairs[k].first);
+      const bool g_hit = rteb::FootprintCollides(g, body, pairs[k].second);
       std::printf("  test %zu: start (%.2f, %.2f, %.2f) %s, goal (%.2f, %.2f, %.2f) %s, %.1f m apart\n", k + 1,
-                  pairs[k].start.x(), pairs[k].start.y(), pairs[k].start.theta(), s_hit ? "BLOCKED" : "free",
-                  pairs[k].goal.x(), pairs[k].goal.y(), pairs[k].goal.theta(), g_hit ? "BLOCKED" : "free",
-                  rteb::Distance(pairs[k].start, pairs[k].goal));
+                  pairs[k].first.x(), pairs[k].first.y(), pairs[k].first.theta(), s_hit ? "BLOCKED" : "free",
+                  pairs[k].second.x(), pairs[k].second.y(), pairs[k].second.theta(), g_hit ? "BLOCKED" : "free",
+                  rteb::Distance(pairs[k].first, pairs[k].second));
     }
   }
   return failures == 0 ? 0 : 1;
