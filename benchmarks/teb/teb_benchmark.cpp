@@ -6,14 +6,14 @@
 //   BM_TebLinearSolver/<s>  BM_TebOptimize/50 with each Ceres linear solver
 //   BM_TebRecovery/straight, /path  the two optimisations of BM_PlannerCycle/recovery
 //                           (benchmarks/planner): the cold straight band through the wall and the
-//                           band initialised from the planner's smoothed recovery path
+//                           band initialised from the planner's recovery path (recorded)
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
-#include "rteb/planner/planner.hpp"
 #include "rteb/teb/teb_optimizer.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "teb_scenarios.hpp"
@@ -121,31 +121,11 @@ void BM_TebOptimizeWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_TebOptimizeWarm)->Arg(50)->Unit(benchmark::kMillisecond);
 
-// The planner benchmark's recovery world: a wall across the straight route with a 2.5 m opening
-// off to the side; the recovery path comes from one rteb::Planner cycle.
-struct RecoveryWorld {
-  OccupancyGrid grid{200, 200, 0.1};
+// The planner benchmark's recovery world (teb_scenarios.hpp) with its distance map.
+struct RecoveryWorld : teb_test::RecoveryWorld {
   DistanceMap map;
-  Pose2 start{6.0, 10.0, 0.0};
-  Pose2 goal;
-  Path path;
-  TebOptions options;
   RecoveryWorld() {
-    for (int y = 0; y < 200; ++y) {
-      if (y >= 135 && y < 160) continue;
-      for (int x = 90; x < 100; ++x) grid.Set(x, y, CellState::kOccupied);
-    }
     if (!map.Build(grid).ok()) std::abort();
-    Planner planner;
-    RobotState robot;
-    robot.pose = start;
-    const PlanResult r = planner.Plan(robot, {start, Pose2(17.0, 10.0, 0.0)}, grid);
-    if (r.status != PlanStatus::kRecovered) std::abort();
-    goal = r.diagnostics.local_goal;
-    path = r.recovery_path;
-    options = planner.options().teb;
-    options.model = planner.options().vehicle;
-    options.footprint = planner.options().footprint;
   }
   TebRequest Request(bool with_path) const {
     TebRequest r;
@@ -168,7 +148,7 @@ void BM_TebRecovery(benchmark::State& state, bool with_path) {
   const TebRequest request = w.Request(with_path);
   Totals totals;
   for (auto _ : state) {
-    TebOptimizer opt(w.options);
+    TebOptimizer opt;  // the planner's defaults: TebOptions() with the hunter2 vehicle
     const TebSummary s = opt.Optimize(request);
     benchmark::DoNotOptimize(s.final_cost);
     totals.Add(s);

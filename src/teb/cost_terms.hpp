@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -40,6 +41,34 @@ struct CostContext {
   /// Velocity wanted at the goal.
   double goal_v = 0.0;
   double goal_omega = 0.0;
+  /// Identifies the clearance values the obstacle terms remember (ClearanceMemo); the optimiser
+  /// changes it whenever the field may have changed (every Optimize call), which forgets them.
+  std::uint64_t field_generation = 1;
+};
+
+/// The clearance F the field returned at a point q. The field is a distance (1-Lipschitz, up to
+/// kLipschitzMargin for interpolated maps), so F(p) >= F(q) - |p - q| anywhere: an obstacle
+/// term can tell without a query that a circle which moved a little since its last query is
+/// still clear of its penalty bands, where the hinge and its slope would be 0 anyway. Line
+/// searches evaluate the band many times at nearby points, so most queries are saved.
+struct ClearanceMemo {
+  double x = 0.0;
+  double y = 0.0;
+  double value = 0.0;
+  std::uint64_t generation = 0;  // 0: empty
+
+  /// A lower bound of F(px, py); -infinity when nothing valid is remembered.
+  double LowerBound(double px, double py, std::uint64_t current) const {
+    if (generation != current) return -std::numeric_limits<double>::infinity();
+    const double dx = px - x, dy = py - y;
+    return value - std::sqrt(dx * dx + dy * dy);
+  }
+  void Store(double px, double py, double v, std::uint64_t current) {
+    x = px;
+    y = py;
+    value = v;
+    generation = current;
+  }
 };
 
 /// A hinge value and its slope d value / d x.
@@ -82,10 +111,36 @@ struct SegmentMotion {
   double domega[7] = {0, 0, 0, 0, 0, 0, 0};
 };
 
-inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, double dt) {
+/// cos and sin of the heading a pose had when last asked for: the terms of one evaluation share
+/// them (a pure memo keyed by the value, so the results do not change). Not thread-safe: the
+/// optimiser evaluates on one thread.
+struct HeadingMemo {
+  double theta = std::numeric_limits<double>::quiet_NaN();  // NaN never matches
+  double c = 1.0;
+  double s = 0.0;
+};
+
+/// cos and sin of theta, through `memo` when there is one.
+inline void CosSin(double theta, HeadingMemo* memo, double* c, double* s) {
+  if (!memo) {
+    *c = std::cos(theta);
+    *s = std::sin(theta);
+    return;
+  }
+  if (!(memo->theta == theta)) {
+    memo->theta = theta;
+    memo->c = std::cos(theta);
+    memo->s = std::sin(theta);
+  }
+  *c = memo->c;
+  *s = memo->s;
+}
+
+inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, double dt, HeadingMemo* heading_a = nullptr) {
   SegmentMotion m;
   const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double ca = std::cos(a[2]), sa = std::sin(a[2]);
+  double ca, sa;
+  CosSin(a[2], heading_a, &ca, &sa);
   m.dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
   m.u = dx * ca + dy * sa;
   const double den = std::sqrt(m.u * m.u + kSignScale * kSignScale);
@@ -110,6 +165,28 @@ inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, doub
   return m;
 }
 
+/// The motion of one segment for the last (pose a, pose b, dt) it was asked for: the velocity,
+/// acceleration and boundary-acceleration terms of one evaluation share it (a pure memo keyed by
+/// the values, so the results do not change). Not thread-safe, as HeadingMemo.
+struct MotionMemo {
+  double key[7] = {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, 0, 0, 0};  // NaN never matches
+  SegmentMotion motion;
+  HeadingMemo* heading_a = nullptr;  // the memo of pose a's heading, if any
+};
+
+/// ComputeSegmentMotion through `memo` when there is one.
+inline SegmentMotion MotionOf(const double* a, const double* b, double dt, MotionMemo* memo) {
+  if (!memo) return ComputeSegmentMotion(a, b, dt);
+  const double key[7] = {a[0], a[1], a[2], b[0], b[1], b[2], dt};
+  bool same = true;
+  for (int k = 0; k < 7 && same; ++k) same = memo->key[k] == key[k];
+  if (!same) {
+    memo->motion = ComputeSegmentMotion(a, b, dt, memo->heading_a);
+    std::copy(key, key + 7, memo->key);
+  }
+  return memo->motion;
+}
+
 /// Time optimality: r = sqrt(w) * Delta T. Block: dt.
 class TimeOptimalCost final : public ceres::SizedCostFunction<1, 1> {
  public:
@@ -129,11 +206,11 @@ class TimeOptimalCost final : public ceres::SizedCostFunction<1, 1> {
 class VelocityCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
  public:
   VelocityCost(double weight_v, double weight_omega, double max_reverse_speed, double max_speed, double max_omega,
-               double epsilon)
+               double epsilon, MotionMemo* memo = nullptr)
       : sv_(std::sqrt(weight_v)), sw_(std::sqrt(weight_omega)), v_lo_(-max_reverse_speed), v_hi_(max_speed),
-        w_max_(max_omega), eps_(epsilon) {}
+        w_max_(max_omega), eps_(epsilon), memo_(memo) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
-    const SegmentMotion m = ComputeSegmentMotion(p[0], p[1], p[2][0]);
+    const SegmentMotion m = MotionOf(p[0], p[1], p[2][0], memo_);
     const Hinge hv = BoundToInterval(m.v, v_lo_, v_hi_, eps_);
     const Hinge hw = BoundToInterval(m.omega, -w_max_, w_max_, eps_);
     r[0] = sv_ * hv.value;
@@ -156,18 +233,20 @@ class VelocityCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
 
  private:
   double sv_, sw_, v_lo_, v_hi_, w_max_, eps_;
+  MotionMemo* memo_;  // not owned; may be null
 };
 
 /// Longitudinal and yaw acceleration of two consecutive segments within their limits:
 /// a = 2 (v_2 - v_1) / (dt_1 + dt_2), alpha likewise. Blocks: pose a, pose b, pose c, dt_1, dt_2.
 class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1> {
  public:
-  AccelerationCost(double weight_a, double weight_alpha, double max_accel, double max_alpha, double epsilon)
+  AccelerationCost(double weight_a, double weight_alpha, double max_accel, double max_alpha, double epsilon,
+                   MotionMemo* memo_1 = nullptr, MotionMemo* memo_2 = nullptr)
       : sa_(std::sqrt(weight_a)), sw_(std::sqrt(weight_alpha)), a_max_(max_accel), alpha_max_(max_alpha),
-        eps_(epsilon) {}
+        eps_(epsilon), memo_1_(memo_1), memo_2_(memo_2) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
-    const SegmentMotion m1 = ComputeSegmentMotion(p[0], p[1], p[3][0]);
-    const SegmentMotion m2 = ComputeSegmentMotion(p[1], p[2], p[4][0]);
+    const SegmentMotion m1 = MotionOf(p[0], p[1], p[3][0], memo_1_);
+    const SegmentMotion m2 = MotionOf(p[1], p[2], p[4][0], memo_2_);
     const double total = p[3][0] + p[4][0];
     const double acc = 2.0 * (m2.v - m1.v) / total;
     const double alpha = 2.0 * (m2.omega - m1.omega) / total;
@@ -206,6 +285,8 @@ class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1>
 
  private:
   double sa_, sw_, a_max_, alpha_max_, eps_;
+  MotionMemo* memo_1_;  // segments 1 and 2; not owned, may be null
+  MotionMemo* memo_2_;
 };
 
 /// Acceleration of the first segment from the robot's velocity (at_start = true:
@@ -217,12 +298,12 @@ class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1>
 class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
  public:
   BoundaryAccelerationCost(bool at_start, const CostContext* context, double weight_a, double weight_alpha,
-                           double max_accel, double max_alpha, double epsilon)
+                           double max_accel, double max_alpha, double epsilon, MotionMemo* memo = nullptr)
       : at_start_(at_start), ctx_(context), sa_(std::sqrt(weight_a)), sw_(std::sqrt(weight_alpha)),
-        a_max_(max_accel), alpha_max_(max_alpha), eps_(epsilon) {}
+        a_max_(max_accel), alpha_max_(max_alpha), eps_(epsilon), memo_(memo) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double dt = p[2][0];
-    const SegmentMotion m = ComputeSegmentMotion(p[0], p[1], dt);
+    const SegmentMotion m = MotionOf(p[0], p[1], dt, memo_);
     const double factor = at_start_ ? 2.0 : -2.0;
     const double v_ref = at_start_ ? ctx_->start_v : ctx_->goal_v;
     const double w_ref = at_start_ ? ctx_->start_omega : ctx_->goal_omega;
@@ -252,6 +333,7 @@ class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 
   bool at_start_;
   const CostContext* ctx_;
   double sa_, sw_, a_max_, alpha_max_, eps_;
+  MotionMemo* memo_;  // not owned; may be null
 };
 
 /// Car-like kinematics (TEB EdgeKinematicsCarlike): r_0 = sqrt(w_nh) ((cos θa + cos θb) dy -
@@ -262,13 +344,17 @@ class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 
 /// Blocks: pose a, pose b.
 class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
  public:
-  KinematicsCost(double weight_nh, double weight_radius, double min_turning_radius)
-      : snh_(std::sqrt(weight_nh)), sr_(std::sqrt(weight_radius)), rho_min_(min_turning_radius) {}
+  KinematicsCost(double weight_nh, double weight_radius, double min_turning_radius, HeadingMemo* heading_a = nullptr,
+                 HeadingMemo* heading_b = nullptr)
+      : snh_(std::sqrt(weight_nh)), sr_(std::sqrt(weight_radius)), rho_min_(min_turning_radius),
+        heading_a_(heading_a), heading_b_(heading_b) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double* a = p[0];
     const double* b = p[1];
     const double dx = b[0] - a[0], dy = b[1] - a[1];
-    const double ca = std::cos(a[2]), sa = std::sin(a[2]), cb = std::cos(b[2]), sb = std::sin(b[2]);
+    double ca, sa, cb, sb;
+    CosSin(a[2], heading_a_, &ca, &sa);
+    CosSin(b[2], heading_b_, &cb, &sb);
     r[0] = snh_ * ((ca + cb) * dy - (sa + sb) * dx);
     const double dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
     const double half = 0.5 * AngleDiff(b[2], a[2]);
@@ -303,6 +389,8 @@ class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
 
  private:
   double snh_, sr_, rho_min_;
+  HeadingMemo* heading_a_;  // not owned; may be null
+  HeadingMemo* heading_b_;
 };
 
 /// Forward drive only (used when reversing is forbidden): r = sqrt(w) max(0, -u / |d|_s) with
@@ -311,12 +399,14 @@ class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
 /// Blocks: pose a, pose b.
 class ForwardDriveCost final : public ceres::SizedCostFunction<1, 3, 3> {
  public:
-  explicit ForwardDriveCost(double weight) : sw_(std::sqrt(weight)) {}
+  explicit ForwardDriveCost(double weight, HeadingMemo* heading_a = nullptr)
+      : sw_(std::sqrt(weight)), heading_a_(heading_a) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double* a = p[0];
     const double* b = p[1];
     const double dx = b[0] - a[0], dy = b[1] - a[1];
-    const double ca = std::cos(a[2]), sa = std::sin(a[2]);
+    double ca, sa;
+    CosSin(a[2], heading_a_, &ca, &sa);
     const double u = dx * ca + dy * sa;
     const double ds = std::sqrt(dx * dx + dy * dy + kForwardScale * kForwardScale);
     const bool active = u < 0.0;
@@ -341,6 +431,7 @@ class ForwardDriveCost final : public ceres::SizedCostFunction<1, 3, 3> {
  private:
   static constexpr double kForwardScale = 0.01;
   double sw_;
+  HeadingMemo* heading_a_;  // not owned; may be null
 };
 
 /// How far a footprint circle reaches from the pose: max_k |o_k| + r_k, metres.
@@ -372,36 +463,56 @@ inline void ObstacleResiduals(double d, double sqrt_w_obs, double sqrt_w_infl, d
 class ObstacleCost final : public ceres::CostFunction {
  public:
   ObstacleCost(const CostContext* context, std::vector<Circle> circles, double weight_obstacle,
-               double weight_inflation, double min_dist, double infl_dist, double epsilon)
+               double weight_inflation, double min_dist, double infl_dist, double epsilon,
+               HeadingMemo* heading = nullptr)
       : ctx_(context), circles_(std::move(circles)), w_obs_(weight_obstacle), sqrt_w_infl_(std::sqrt(weight_inflation)),
-        min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
+        min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon), heading_(heading) {
     set_num_residuals(2 * static_cast<int>(circles_.size()));
     mutable_parameter_block_sizes()->push_back(3);
   }
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double* s = p[0];
-    if (AllClear(*ctx_->clearance, s[0], s[1])) {
+    const Field2D& field = *ctx_->clearance;
+    const std::uint64_t gen = ctx_->field_generation;
+    const bool need_grad = j && j[0];
+    // No circle can be within the penalty bands: the field is a distance, so a circle at offset
+    // o sees at least F(x, y) - |o|. Remembered values answer without a query when they can.
+    const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
+    double centre = memo_[0].LowerBound(s[0], s[1], gen);
+    if (centre - reach_ <= clear_above) {
+      centre = field.Evaluate(s[0], s[1], nullptr);
+      memo_[0].Store(s[0], s[1], centre, gen);
+    }
+    if (centre - reach_ > clear_above) {
       std::fill(r, r + num_residuals(), 0.0);
-      if (j && j[0]) std::fill(j[0], j[0] + 3 * num_residuals(), 0.0);
+      if (need_grad) std::fill(j[0], j[0] + 3 * num_residuals(), 0.0);
       return true;
     }
-    const double c = std::cos(s[2]), sn = std::sin(s[2]);
+    double c, sn;
+    CosSin(s[2], heading_, &c, &sn);
     const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
     Eigen::Vector2d grad;
     for (std::size_t k = 0; k < circles_.size(); ++k) {
       const double o = circles_[k].center_m.x();
       const double px = s[0] + o * c, py = s[1] + o * sn;
-      const bool need_grad = j && j[0];
-      const double d = ctx_->clearance->Evaluate(px, py, need_grad ? &grad : nullptr) - circles_[k].radius_m;
+      double* row = need_grad ? j[0] + 3 * (2 * k) : nullptr;
+      ClearanceMemo& memo = memo_[1 + k];
+      if (memo.LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
+        r[2 * k] = r[2 * k + 1] = 0.0;  // both hinges inactive
+        if (row) std::fill(row, row + 6, 0.0);
+        continue;
+      }
+      const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
+      memo.Store(px, py, f, gen);
+      const double d = f - circles_[k].radius_m;
       double slope[2];
       ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + 2 * k, slope);
-      if (need_grad) {
+      if (row) {
         const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
         for (int q = 0; q < 2; ++q) {
-          double* row = j[0] + 3 * (2 * k + static_cast<std::size_t>(q));
-          row[0] = slope[q] * grad.x();
-          row[1] = slope[q] * grad.y();
-          row[2] = slope[q] * dd_dtheta;
+          row[3 * q + 0] = slope[q] * grad.x();
+          row[3 * q + 1] = slope[q] * grad.y();
+          row[3 * q + 2] = slope[q] * dd_dtheta;
         }
       }
     }
@@ -409,16 +520,13 @@ class ObstacleCost final : public ceres::CostFunction {
   }
 
  private:
-  // True when no circle of a pose at (x, y) can be within the penalty bands: the clearance field
-  // is a distance (1-Lipschitz), so a circle at offset o sees at least F(x, y) - |o|.
-  bool AllClear(const Field2D& field, double x, double y) const {
-    return field.Evaluate(x, y, nullptr) - reach_ > std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
-  }
-
   const CostContext* ctx_;
   std::vector<Circle> circles_;
   double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
   double reach_ = CirclesReach(circles_);
+  HeadingMemo* heading_;  // not owned; may be null
+  // The pose's centre, then each circle (not thread-safe: the optimiser solves on one thread).
+  mutable std::vector<ClearanceMemo> memo_ = std::vector<ClearanceMemo>(circles_.size() + 1);
 };
 
 /// The same clearance residuals at `samples` poses interpolated between two consecutive poses
@@ -440,26 +548,43 @@ class SegmentObstacleCost final : public ceres::CostFunction {
     const double* b = p[1];
     const double dtheta = AngleDiff(b[2], a[2]);
     const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
+    const Field2D& field = *ctx_->clearance;
+    const std::uint64_t gen = ctx_->field_generation;
     const std::size_t nc = circles_.size();
+    const bool need_grad = j && (j[0] || j[1]);
+    const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
+    auto zero_rows = [&](std::size_t row0, std::size_t rows) {
+      std::fill(r + row0, r + row0 + rows, 0.0);
+      for (int q = 0; q < 2; ++q)
+        if (j && j[q]) std::fill(j[q] + 3 * row0, j[q] + 3 * (row0 + rows), 0.0);
+    };
     Eigen::Vector2d grad;
     for (int i = 0; i < samples_; ++i) {
       const double t = static_cast<double>(i + 1) / (samples_ + 1);
-      const double theta = a[2] + t * dtheta;
-      const double c = std::cos(theta), sn = std::sin(theta);
       const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
-      if (ctx_->clearance->Evaluate(x, y, nullptr) - reach_ > std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin) {
-        const std::size_t row0 = 2 * static_cast<std::size_t>(i) * nc;
-        std::fill(r + row0, r + row0 + 2 * nc, 0.0);
-        for (int q = 0; q < 2; ++q)
-          if (j && j[q]) std::fill(j[q] + 3 * row0, j[q] + 3 * (row0 + 2 * nc), 0.0);
+      ClearanceMemo* memo = &memo_[static_cast<std::size_t>(i) * (nc + 1)];
+      double centre = memo[0].LowerBound(x, y, gen);
+      if (centre - reach_ <= clear_above) {
+        centre = field.Evaluate(x, y, nullptr);
+        memo[0].Store(x, y, centre, gen);
+      }
+      if (centre - reach_ > clear_above) {
+        zero_rows(2 * static_cast<std::size_t>(i) * nc, 2 * nc);
         continue;
       }
+      const double theta = a[2] + t * dtheta;
+      const double c = std::cos(theta), sn = std::sin(theta);
       for (std::size_t k = 0; k < nc; ++k) {
         const double o = circles_[k].center_m.x();
-        const bool need_grad = j && (j[0] || j[1]);
-        const double d =
-            ctx_->clearance->Evaluate(x + o * c, y + o * sn, need_grad ? &grad : nullptr) - circles_[k].radius_m;
+        const double px = x + o * c, py = y + o * sn;
         const std::size_t row0 = 2 * (static_cast<std::size_t>(i) * nc + k);
+        if (memo[1 + k].LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
+          zero_rows(row0, 2);  // both hinges inactive
+          continue;
+        }
+        const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
+        memo[1 + k].Store(px, py, f, gen);
+        const double d = f - circles_[k].radius_m;
         double slope[2];
         ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + row0, slope);
         if (!need_grad) continue;
@@ -488,6 +613,9 @@ class SegmentObstacleCost final : public ceres::CostFunction {
   int samples_;
   double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
   double reach_ = CirclesReach(circles_);
+  // Per sample: its centre, then each circle (not thread-safe, as ObstacleCost's).
+  mutable std::vector<ClearanceMemo> memo_ =
+      std::vector<ClearanceMemo>(static_cast<std::size_t>(samples_) * (circles_.size() + 1));
 };
 
 /// Attraction to a via-point: r = sqrt(w) (x - x_v, y - y_v). Block: the pose.

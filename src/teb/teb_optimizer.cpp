@@ -78,6 +78,10 @@ struct TebOptimizer::Impl {
   teb_internal::CostContext context;
   std::vector<Circle> circles;
   std::unique_ptr<ceres::Problem> problem;
+  // Per pose and per segment: the headings' cos/sin and the segments' motion, shared by the terms
+  // of one evaluation (value-keyed memos, see cost_terms.hpp); sized by Build.
+  std::vector<teb_internal::HeadingMemo> heading_memo;
+  std::vector<teb_internal::MotionMemo> motion_memo;
   ceres::Solver::Options solver_options;
   TebSummary last_summary;
 
@@ -147,6 +151,11 @@ struct TebOptimizer::Impl {
     po.enable_fast_removal = false;
     problem = std::make_unique<ceres::Problem>(po);
     const int n = band.PoseCount();
+    heading_memo.assign(static_cast<std::size_t>(n), HeadingMemo());
+    motion_memo.assign(static_cast<std::size_t>(n - 1), MotionMemo());
+    for (int i = 0; i + 1 < n; ++i) motion_memo[static_cast<std::size_t>(i)].heading_a = &heading_memo[static_cast<std::size_t>(i)];
+    auto heading = [this](int i) { return &heading_memo[static_cast<std::size_t>(i)]; };
+    auto motion = [this](int i) { return &motion_memo[static_cast<std::size_t>(i)]; };
     for (int i = 0; i < n; ++i) problem->AddParameterBlock(band.mutable_pose_data(i), 3);
     problem->SetParameterBlockConstant(band.mutable_pose_data(0));
     problem->SetParameterBlockConstant(band.mutable_pose_data(n - 1));
@@ -168,12 +177,13 @@ struct TebOptimizer::Impl {
       auto* seg = new StackedCost({3, 3, 1});
       if (o.weight_optimal_time > 0.0) seg->Add(new TimeOptimalCost(o.weight_optimal_time), {2});
       seg->Add(new VelocityCost(o.weight_max_velocity, o.weight_max_angular_velocity, m.max_reverse_speed_mps,
-                                m.max_speed_mps, o.max_angular_speed_radps, eps),
+                                m.max_speed_mps, o.max_angular_speed_radps, eps, motion(i)),
                {0, 1, 2});
-      seg->Add(new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius()),
+      seg->Add(new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius(),
+                                  heading(i), heading(i + 1)),
                {0, 1});
       if (forbid_reverse && o.weight_kinematics_forward_drive > 0.0)
-        seg->Add(new ForwardDriveCost(o.weight_kinematics_forward_drive), {0, 1});
+        seg->Add(new ForwardDriveCost(o.weight_kinematics_forward_drive, heading(i)), {0, 1});
       if (o.weight_shortest_path > 0.0) seg->Add(new ShortestPathCost(o.weight_shortest_path), {0, 1});
       if (obstacles && o.obstacle_samples_per_segment > 0)
         seg->Add(new SegmentObstacleCost(&context, circles, o.obstacle_samples_per_segment, o.weight_obstacle,
@@ -181,15 +191,15 @@ struct TebOptimizer::Impl {
                  {0, 1});
       if (obstacles && i + 2 < n)
         seg->Add(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation, o.min_obstacle_dist_m,
-                                  o.inflation_dist_m, eps),
+                                  o.inflation_dist_m, eps, heading(i + 1)),
                  {1});
       if (accelerations && i == 0)
         seg->Add(new BoundaryAccelerationCost(true, &context, o.weight_acceleration, o.weight_angular_acceleration,
-                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i)),
                  {0, 1, 2});
       if (accelerations && i + 2 == n && !o.free_goal_velocity)
         seg->Add(new BoundaryAccelerationCost(false, &context, o.weight_acceleration, o.weight_angular_acceleration,
-                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                                              m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i)),
                  {0, 1, 2});
       problem->AddResidualBlock(seg, nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
                                 band.mutable_dt_data(i));
@@ -197,7 +207,8 @@ struct TebOptimizer::Impl {
     if (accelerations) {
       for (int i = 0; i + 2 < n; ++i)
         problem->AddResidualBlock(new AccelerationCost(o.weight_acceleration, o.weight_angular_acceleration,
-                                                       m.max_accel_mps2, o.max_angular_accel_radps2, eps),
+                                                       m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i),
+                                                       motion(i + 1)),
                                   nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
                                   band.mutable_pose_data(i + 2), band.mutable_dt_data(i), band.mutable_dt_data(i + 1));
     }
@@ -314,6 +325,8 @@ TebSummary TebOptimizer::Optimize(const TebRequest& request) {
     summary.warm_started = true;
   }
   im.context.clearance = request.clearance;
+  // The field may be another one, or the same one updated: forget every remembered clearance.
+  ++im.context.field_generation;
   im.context.start_v = request.start_v_mps;
   im.context.start_omega = request.start_omega_radps;
   im.context.goal_v = request.goal_v_mps;

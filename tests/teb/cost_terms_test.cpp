@@ -2,6 +2,7 @@
 // where its hinges are active and where they are not.
 #include "cost_terms.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -239,6 +240,103 @@ TEST_F(CostTermsTest, ViaPointAndShortestPath) {
   }
   ExpectAllActiveSometimes(active_via);
   ExpectAllActiveSometimes(active_sp);
+}
+
+// The remembered clearances (ClearanceMemo) only ever skip queries whose hinges would be
+// inactive: along a walk of small steps (as a line search makes) a term that remembers gives
+// exactly the residuals and Jacobians of a fresh term at every step, and a new field generation
+// forgets what the old field said.
+TEST_F(CostTermsTest, ObstacleMemoChangesNothing) {
+  const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}, {Eigen::Vector2d(-1.5, 0.8), 0.6}});
+  CostContext ctx;
+  ctx.clearance = &field;
+  const auto circles = Footprint::Hunter2().CoveringCircles(3);
+  ObstacleCost kept(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+  SegmentObstacleCost kept_seg(&ctx, circles, 2, 50.0, 0.1, 0.5, 0.6, 0.05);
+  std::normal_distribution<double> step(0.0, 0.05);
+  std::vector<double> a = RandomPose(3.0), b = NextPose(a, 0.4);
+  int active = 0;
+  for (int i = 0; i < 2000; ++i) {
+    if (i % 100 == 0) {
+      a = RandomPose(3.0);
+      b = NextPose(a, 0.4);
+    }
+    for (double& v : a) v += step(rng_);
+    for (double& v : b) v += step(rng_);
+    const bool with_jacobians = i % 2 == 0;
+    Blocks jk, jf;
+    const ObstacleCost fresh(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+    const auto rk = Eval(kept, {a}, with_jacobians ? &jk : nullptr);
+    EXPECT_EQ(rk, Eval(fresh, {a}, with_jacobians ? &jf : nullptr)) << "step " << i;
+    EXPECT_EQ(jk, jf) << "step " << i;
+    const SegmentObstacleCost fresh_seg(&ctx, circles, 2, 50.0, 0.1, 0.5, 0.6, 0.05);
+    const auto rs = Eval(kept_seg, {a, b}, with_jacobians ? &jk : nullptr);
+    EXPECT_EQ(rs, Eval(fresh_seg, {a, b}, with_jacobians ? &jf : nullptr)) << "step " << i;
+    EXPECT_EQ(jk, jf) << "step " << i;
+    for (double v : rk) active += v != 0.0;
+  }
+  EXPECT_GT(active, 0);
+  // Another field at the same address: a new generation forgets the old clearances.
+  const std::vector<double> pose = {0.0, 0.0, 0.0};
+  const teb_test::DiscField far({{Eigen::Vector2d(8.0, 0.0), 0.5}});
+  const teb_test::DiscField near({{Eigen::Vector2d(1.2, 0.0), 0.3}});
+  ctx.clearance = &far;
+  for (double v : Eval(kept, {pose}, nullptr)) EXPECT_EQ(v, 0.0);
+  ctx.clearance = &near;
+  ++ctx.field_generation;
+  const auto r = Eval(kept, {pose}, nullptr);
+  EXPECT_EQ(r, Eval(ObstacleCost(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05), {pose}, nullptr));
+  EXPECT_GT(*std::max_element(r.begin(), r.end()), 0.0);
+}
+
+// The heading and motion memos shared by the terms of one evaluation change no residual and no
+// Jacobian: the same terms with and without memos agree exactly, also when the poses change
+// between calls or only some of them do.
+TEST_F(CostTermsTest, HeadingAndMotionMemosChangeNothing) {
+  CostContext ctx;
+  ctx.start_v = 0.4;
+  HeadingMemo ha, hb, hc;
+  MotionMemo m1, m2;
+  m1.heading_a = &ha;
+  m2.heading_a = &hb;
+  const VelocityCost vel(2.0, 1.0, 0.8, 1.5, 0.3, 0.05), vel_m(2.0, 1.0, 0.8, 1.5, 0.3, 0.05, &m1);
+  const AccelerationCost acc(1.0, 1.0, 1.0, 0.5, 0.05), acc_m(1.0, 1.0, 1.0, 0.5, 0.05, &m1, &m2);
+  const BoundaryAccelerationCost bnd(true, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05),
+      bnd_m(true, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05, &m1);
+  const KinematicsCost kin(1000.0, 100.0, 1.6), kin_m(1000.0, 100.0, 1.6, &hb, &hc);
+  const ForwardDriveCost fwd(1e4), fwd_m(1e4, &ha);
+  const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}});
+  ctx.clearance = &field;
+  const auto circles = Footprint::Hunter2().CoveringCircles(3);
+  const ObstacleCost obs(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05),
+      obs_m(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05, &hb);
+  std::vector<double> a = RandomPose(), b = NextPose(a, 0.4), c = NextPose(b, 0.4), dt1 = RandomDt(), dt2 = RandomDt();
+  std::uniform_int_distribution<int> which(0, 5);
+  for (int i = 0; i < 500; ++i) {
+    // Change one value (or none), as consecutive evaluations and line-search trials do.
+    switch (which(rng_)) {
+      case 0: a = RandomPose(); break;
+      case 1: b = NextPose(a, 0.4); break;
+      case 2: c[2] += 0.1; break;
+      case 3: dt1 = RandomDt(); break;
+      case 4: b[2] -= 0.05; break;
+      default: break;
+    }
+    for (bool with_jacobians : {true, false}) {
+      Blocks j1, j2;
+      auto same = [&](const ceres::CostFunction& plain, const ceres::CostFunction& memo, const Blocks& blocks) {
+        EXPECT_EQ(Eval(plain, blocks, with_jacobians ? &j1 : nullptr), Eval(memo, blocks, with_jacobians ? &j2 : nullptr))
+            << "call " << i;
+        EXPECT_EQ(j1, j2) << "call " << i;
+      };
+      same(vel, vel_m, {a, b, dt1});
+      same(acc, acc_m, {a, b, c, dt1, dt2});
+      same(bnd, bnd_m, {a, b, dt1});
+      same(kin, kin_m, {b, c});
+      same(fwd, fwd_m, {a, b});
+      same(obs, obs_m, {b});
+    }
+  }
 }
 
 TEST(Hinge, Bounds) {

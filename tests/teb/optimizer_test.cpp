@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rteb/core/collision.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "teb_scenarios.hpp"
 
@@ -332,6 +333,33 @@ TEST(TebOptimizer, RoundObstacleOnADistanceMap) {
   const DiscField exact(discs);
   const double clearance = MinCircleClearance(opt.band(), exact, opt.options(), 10);
   EXPECT_GE(clearance, opt.options().min_obstacle_dist_m - 0.02 - 0.5 * grid.resolution()) << s.BriefReport();
+}
+
+}  // namespace
+}  // namespace rteb
+
+namespace rteb {
+namespace {
+
+TEST(TebOptimizer, RecoveryPathBandIsFeasible) {
+  // The planner's recovery case (BM_TebRecovery): the straight band runs into the wall and is
+  // infeasible; the band initialised from the recovery path through the opening is feasible and
+  // keeps clear of the wall.
+  const teb_test::RecoveryWorld world;
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(world.grid).ok());
+  TebOptimizer straight;
+  const TebSummary s1 = straight.Optimize(Request(world.start, world.goal, map.DistanceField(), world.grid));
+  EXPECT_EQ(s1.status, TebStatus::kInfeasible) << s1.BriefReport();
+  TebOptimizer recovered;
+  TebRequest r = Request(world.start, world.goal, map.DistanceField(), world.grid);
+  r.initial_path = &world.path;
+  const TebSummary s2 = recovered.Optimize(r);
+  ASSERT_EQ(s2.status, TebStatus::kFeasible) << s2.BriefReport();
+  const TimedElasticBand& band = recovered.band();
+  for (int i = 0; i < band.PoseCount(); ++i)
+    EXPECT_FALSE(FootprintCollides(world.grid, recovered.options().footprint, band.pose(i))) << "pose " << i;
+  EXPECT_GE(MinRadiusRatio(band, recovered.options().model.MinTurningRadius()), 0.95);
 }
 
 }  // namespace
