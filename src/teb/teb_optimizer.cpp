@@ -79,9 +79,17 @@ struct TebOptimizer::Impl {
   std::vector<Circle> circles;
   std::unique_ptr<ceres::Problem> problem;
   // Per pose and per segment: the headings' cos/sin and the segments' motion, shared by the terms
-  // of one evaluation (value-keyed memos, see cost_terms.hpp); sized by Build.
+  // of one evaluation (value-keyed memos, see cost_terms.hpp); max_samples long, so that the
+  // terms' pointers stay valid.
   std::vector<teb_internal::HeadingMemo> heading_memo;
   std::vector<teb_internal::MotionMemo> motion_memo;
+  // The cost functions, kept across rebuilds (the problem does not own them): a term depends
+  // only on the options and its segment's index, and on whether the segment is the first, an
+  // inner or the last one, so a rebuild after a resize reuses them instead of allocating anew.
+  std::vector<std::unique_ptr<teb_internal::StackedCost>> first_segment, inner_segments, last_segments;
+  std::unique_ptr<teb_internal::StackedCost> single_segment;
+  std::vector<std::unique_ptr<teb_internal::AccelerationCost>> accelerations;
+  std::vector<std::unique_ptr<ceres::CostFunction>> via_costs;
   ceres::Solver::Options solver_options;
   TebSummary last_summary;
 
@@ -97,6 +105,9 @@ struct TebOptimizer::Impl {
   explicit Impl(const TebOptions& o)
       : options(o), circles(o.footprint.CoveringCircles(o.footprint_circles)) {
     band.Reserve(o.max_samples + 1);
+    heading_memo.resize(static_cast<std::size_t>(o.max_samples) + 1);
+    motion_memo.resize(static_cast<std::size_t>(o.max_samples));
+    for (std::size_t i = 0; i < motion_memo.size(); ++i) motion_memo[i].heading_a = &heading_memo[i];
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     ApplyLinearSolver(o.linear_solver, &solver_options);
@@ -149,11 +160,9 @@ struct TebOptimizer::Impl {
     ceres::Problem::Options po;
     po.disable_all_safety_checks = true;
     po.enable_fast_removal = false;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem = std::make_unique<ceres::Problem>(po);
     const int n = band.PoseCount();
-    heading_memo.assign(static_cast<std::size_t>(n), HeadingMemo());
-    motion_memo.assign(static_cast<std::size_t>(n - 1), MotionMemo());
-    for (int i = 0; i + 1 < n; ++i) motion_memo[static_cast<std::size_t>(i)].heading_a = &heading_memo[static_cast<std::size_t>(i)];
     auto heading = [this](int i) { return &heading_memo[static_cast<std::size_t>(i)]; };
     auto motion = [this](int i) { return &motion_memo[static_cast<std::size_t>(i)]; };
     for (int i = 0; i < n; ++i) problem->AddParameterBlock(band.mutable_pose_data(i), 3);
@@ -169,11 +178,12 @@ struct TebOptimizer::Impl {
     const AckermannModel& m = o.model;
     const bool forbid_reverse = m.max_reverse_speed_mps <= 0.0;
     const bool obstacles = o.weight_obstacle > 0.0 || o.weight_inflation > 0.0;
-    const bool accelerations = o.weight_acceleration > 0.0 || o.weight_angular_acceleration > 0.0;
+    const bool accelerations_on = o.weight_acceleration > 0.0 || o.weight_angular_acceleration > 0.0;
     const double eps = o.penalty_epsilon;
     // One stacked residual block per segment (pose a, pose b, dt) with every term on it, the
     // obstacle term of pose b included; one block per acceleration triple.
-    for (int i = 0; i + 1 < n; ++i) {
+    // The stacked term of segment i of a band of n poses.
+    auto make_segment = [&](int i) {
       auto* seg = new StackedCost({3, 3, 1});
       if (o.weight_optimal_time > 0.0) seg->Add(new TimeOptimalCost(o.weight_optimal_time), {2});
       seg->Add(new VelocityCost(o.weight_max_velocity, o.weight_max_angular_velocity, m.max_reverse_speed_mps,
@@ -193,29 +203,52 @@ struct TebOptimizer::Impl {
         seg->Add(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation, o.min_obstacle_dist_m,
                                   o.inflation_dist_m, eps, heading(i + 1)),
                  {1});
-      if (accelerations && i == 0)
+      if (accelerations_on && i == 0)
         seg->Add(new BoundaryAccelerationCost(true, &context, o.weight_acceleration, o.weight_angular_acceleration,
                                               m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i)),
                  {0, 1, 2});
-      if (accelerations && i + 2 == n && !o.free_goal_velocity)
+      if (accelerations_on && i + 2 == n && !o.free_goal_velocity)
         seg->Add(new BoundaryAccelerationCost(false, &context, o.weight_acceleration, o.weight_angular_acceleration,
                                               m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i)),
                  {0, 1, 2});
+      return seg;
+    };
+    // The kept term of segment i, made on first use.
+    auto kept = [&](std::vector<std::unique_ptr<StackedCost>>& pool, std::size_t slot, int i) {
+      if (pool.size() <= slot) pool.resize(slot + 1);
+      if (!pool[slot]) pool[slot].reset(make_segment(i));
+      return pool[slot].get();
+    };
+    for (int i = 0; i + 1 < n; ++i) {
+      const auto slot = static_cast<std::size_t>(i);
+      StackedCost* seg;
+      if (i == 0 && i + 2 == n) {  // a single segment, both first and last: not kept
+        single_segment.reset(make_segment(i));
+        seg = single_segment.get();
+      } else {
+        seg = i == 0 ? kept(first_segment, 0, i) : i + 2 == n ? kept(last_segments, slot, i) : kept(inner_segments, slot, i);
+      }
       problem->AddResidualBlock(seg, nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
                                 band.mutable_dt_data(i));
     }
-    if (accelerations) {
-      for (int i = 0; i + 2 < n; ++i)
-        problem->AddResidualBlock(new AccelerationCost(o.weight_acceleration, o.weight_angular_acceleration,
-                                                       m.max_accel_mps2, o.max_angular_accel_radps2, eps, motion(i),
-                                                       motion(i + 1)),
-                                  nullptr, band.mutable_pose_data(i), band.mutable_pose_data(i + 1),
-                                  band.mutable_pose_data(i + 2), band.mutable_dt_data(i), band.mutable_dt_data(i + 1));
+    if (accelerations_on) {
+      for (int i = 0; i + 2 < n; ++i) {
+        const auto slot = static_cast<std::size_t>(i);
+        if (this->accelerations.size() <= slot) this->accelerations.resize(slot + 1);
+        if (!this->accelerations[slot])
+          this->accelerations[slot] = std::make_unique<AccelerationCost>(
+              o.weight_acceleration, o.weight_angular_acceleration, m.max_accel_mps2, o.max_angular_accel_radps2,
+              eps, motion(i), motion(i + 1));
+        problem->AddResidualBlock(this->accelerations[slot].get(), nullptr, band.mutable_pose_data(i),
+                                  band.mutable_pose_data(i + 1), band.mutable_pose_data(i + 2),
+                                  band.mutable_dt_data(i), band.mutable_dt_data(i + 1));
+      }
     }
+    via_costs.clear();
     for (std::size_t k = 0; k < via_assoc.size(); ++k) {
       const Eigen::Vector2d& v = (*via)[k];
-      problem->AddResidualBlock(new ViaPointCost(o.weight_viapoint, v.x(), v.y()), nullptr,
-                                band.mutable_pose_data(via_assoc[k]));
+      via_costs.push_back(std::make_unique<ViaPointCost>(o.weight_viapoint, v.x(), v.y()));
+      problem->AddResidualBlock(via_costs.back().get(), nullptr, band.mutable_pose_data(via_assoc[k]));
     }
     built_poses = n;
     built_pose_base = band.pose_state(0).data();
