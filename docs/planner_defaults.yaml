@@ -17,6 +17,7 @@ goal_position_tolerance_m: 0.2
 goal_heading_tolerance_rad: 0.1
 recovery_hold_distance_m: 1
 recovery_curvature_share: 0.85
+brake_factor: 2
 stall_speed_mps: 0.02
 stall_cycles: 10
 distance_map:

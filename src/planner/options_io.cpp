@@ -347,6 +347,7 @@ void VisitPlanner(V& v, O& o) {
   v("goal_heading_tolerance_rad", o.goal_heading_tolerance_rad);
   v("recovery_hold_distance_m", o.recovery_hold_distance_m);
   v("recovery_curvature_share", o.recovery_curvature_share);
+  v("brake_factor", o.brake_factor);
   v("stall_speed_mps", o.stall_speed_mps);
   v("stall_cycles", o.stall_cycles);
   v.Section("distance_map", [&](auto& s) { VisitDistanceMap(s, o.distance_map); });

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,6 +63,7 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!non_negative(recovery_hold_distance_m)) return fail("recovery_hold_distance_m", "must be finite and >= 0");
   if (!non_negative(stall_speed_mps)) return fail("stall_speed_mps", "must be finite and >= 0");
   if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
+  if (!non_negative(brake_factor)) return fail("brake_factor", "must be finite and >= 0");
   if (!(std::isfinite(recovery_curvature_share) && recovery_curvature_share > 0.0 && recovery_curvature_share <= 1.0))
     return fail("recovery_curvature_share", "must be in (0, 1]");
   return true;
@@ -106,6 +108,23 @@ struct Planner::Impl {
 
   PlanResult Cycle(const RobotState& state, const GlobalPath& path, std::chrono::steady_clock::time_point t0,
                    double map_ms);
+  // Empty when the band's first segment can be followed from the robot's speed; otherwise why
+  // not: it slows down (or reverses) faster than brake_factor times the acceleration limit.
+  std::string BrakingTooHard(const RobotState& state) const {
+    const TimedElasticBand& band = teb.band();
+    // Plain TEB (recovery off) follows its band as TEB does; the check only decides recovery.
+    if (!options.recovery_enabled || options.brake_factor <= 0.0 || band.SegmentCount() < 1) return std::string();
+    const double v0 = band.SegmentSpeed(0), dt = band.dt(0);
+    const bool slowing = v0 * state.v_mps < 0.0 || std::abs(v0) < std::abs(state.v_mps);
+    if (!slowing || !(dt > 0.0)) return std::string();
+    const double needed = std::abs(v0 - state.v_mps) / dt;
+    const double limit = options.brake_factor * options.vehicle.max_accel_mps2;
+    if (needed <= limit) return std::string();
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "the band's first segment brakes at %.2f m/s^2 from %.2f m/s (limit %.2f)",
+                  needed, state.v_mps, limit);
+    return buf;
+  }
   // Takes the command and the trajectory from the band, and counts stalled cycles.
   void FollowBand(PlanResult* r) {
     r->command = ToDriveCommand(teb.Command());
@@ -300,11 +319,13 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
     const TebSummary band = Optimize(state, local_goal, nullptr, &d);
     d.first_feasibility = band.feasibility;
     if (band.status == TebStatus::kInvalidInput) return finish(PlanStatus::kInvalidInput, "band: " + band.message);
-    if (band.IsSolutionUsable()) {
+    const std::string braking = band.IsSolutionUsable() ? BrakingTooHard(state) : std::string();
+    if (band.IsSolutionUsable() && braking.empty()) {
       FollowBand(&r);
       return finish(PlanStatus::kOk, d.holding_recovery ? "following the recovered band" : "band feasible");
     }
-    why_infeasible = band.message;
+    why_infeasible = braking.empty() ? band.message : braking;
+    d.braking_too_hard = !braking.empty();
     holding = false;
     if (!options.recovery_enabled) {
       teb.Reset();  // plain TEB restarts from a straight line next cycle

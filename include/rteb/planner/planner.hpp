@@ -54,6 +54,11 @@ struct PlannerOptions {
   /// Hybrid A* plans the recovery with this share of the vehicle's curvature limit (0, 1], so
   /// that the band reinitialised from its path keeps a margin to rho_min after optimisation.
   double recovery_curvature_share = 0.85;
+  /// A feasible band whose first segment slows the robot (or turns it round) faster than
+  /// brake_factor times the vehicle's acceleration limit cannot be followed: the robot would
+  /// overshoot the band's stop. With recovery on, such a band counts as infeasible, so the
+  /// recovery runs; the recovered band is followed whatever it brakes (0 turns the check off).
+  double brake_factor = 2.0;
   /// A robot whose commanded speed stays below stall_speed_mps for stall_cycles cycles while
   /// the goal is not reached is stalled: the band is dropped and (with recovery on) the
   /// recovery runs even though the band passed the feasibility check.
@@ -144,6 +149,8 @@ struct PlanDiagnostics {
   bool holding_recovery = false;
   /// The recovery ran because the robot had stalled, not because the band was infeasible.
   bool stalled = false;
+  /// The first band was feasible but braked harder than the robot can (see brake_factor).
+  bool braking_too_hard = false;
   /// The local goal the band was optimised towards, and the goal aligner's phase.
   Pose2 local_goal;
   GoalAligner::Phase aligner_phase = GoalAligner::Phase::kInactive;
