@@ -378,8 +378,8 @@ Result<EvalConfig> ParseEvalArguments(const std::vector<std::string>& args) {
 
 PlannerOptions ParkingAdjustment(PlannerOptions options) {
   options.goal_aligner.approach_in_reverse = true;
-  options.teb.min_obstacle_dist_m = 0.1;
-  options.teb.inflation_dist_m = 0.2;
+  options.teb.min_obstacle_dist_m = 0.25;
+  options.teb.inflation_dist_m = 0.4;
   return options;
 }
 
@@ -402,7 +402,7 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
     base = ParkingAdjustment(base);
     plan.notes.push_back(
         "parking adjustment of the default options (no --options given): goal_aligner.approach_in_reverse = true, "
-        "teb.min_obstacle_dist_m = 0.1, teb.inflation_dist_m = 0.2 (the default 0.5 m clearance does not fit the slot)");
+        "teb.min_obstacle_dist_m = 0.25, teb.inflation_dist_m = 0.4 (the default 0.5 m clearance does not fit the slot)");
   }
   for (const std::string& p : plan.planners) {
     PlannerOptions o = base;
