@@ -478,18 +478,27 @@ class ObstacleCost final : public ceres::CostFunction {
     // No circle can be within the penalty bands: the field is a distance, so a circle at offset
     // o sees at least F(x, y) - |o|. Remembered values answer without a query when they can.
     const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
-    double centre = memo_[0].LowerBound(s[0], s[1], gen);
-    if (centre - reach_ <= clear_above) {
-      centre = field.Evaluate(s[0], s[1], nullptr);
-      memo_[0].Store(s[0], s[1], centre, gen);
+    double c, sn;
+    CosSin(s[2], heading_, &c, &sn);
+    // Clear when every circle's remembered clearance proves it, or else the centre's.
+    bool clear = true;
+    for (std::size_t k = 0; k < circles_.size() && clear; ++k) {
+      const double o = circles_[k].center_m.x();
+      clear = memo_[1 + k].LowerBound(s[0] + o * c, s[1] + o * sn, gen) - circles_[k].radius_m > clear_above;
     }
-    if (centre - reach_ > clear_above) {
+    if (!clear) {
+      double centre = memo_[0].LowerBound(s[0], s[1], gen);
+      if (centre - reach_ <= clear_above) {
+        centre = field.Evaluate(s[0], s[1], nullptr);
+        memo_[0].Store(s[0], s[1], centre, gen);
+      }
+      clear = centre - reach_ > clear_above;
+    }
+    if (clear) {
       std::fill(r, r + num_residuals(), 0.0);
       if (need_grad) std::fill(j[0], j[0] + 3 * num_residuals(), 0.0);
       return true;
     }
-    double c, sn;
-    CosSin(s[2], heading_, &c, &sn);
     const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
     Eigen::Vector2d grad;
     for (std::size_t k = 0; k < circles_.size(); ++k) {
@@ -563,17 +572,26 @@ class SegmentObstacleCost final : public ceres::CostFunction {
       const double t = static_cast<double>(i + 1) / (samples_ + 1);
       const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
       ClearanceMemo* memo = &memo_[static_cast<std::size_t>(i) * (nc + 1)];
-      double centre = memo[0].LowerBound(x, y, gen);
-      if (centre - reach_ <= clear_above) {
-        centre = field.Evaluate(x, y, nullptr);
-        memo[0].Store(x, y, centre, gen);
+      const double theta = a[2] + t * dtheta;
+      const double c = std::cos(theta), sn = std::sin(theta);
+      // Clear when every circle's remembered clearance proves it, or else the centre's.
+      bool clear = true;
+      for (std::size_t k = 0; k < nc && clear; ++k) {
+        const double o = circles_[k].center_m.x();
+        clear = memo[1 + k].LowerBound(x + o * c, y + o * sn, gen) - circles_[k].radius_m > clear_above;
       }
-      if (centre - reach_ > clear_above) {
+      if (!clear) {
+        double centre = memo[0].LowerBound(x, y, gen);
+        if (centre - reach_ <= clear_above) {
+          centre = field.Evaluate(x, y, nullptr);
+          memo[0].Store(x, y, centre, gen);
+        }
+        clear = centre - reach_ > clear_above;
+      }
+      if (clear) {
         zero_rows(2 * static_cast<std::size_t>(i) * nc, 2 * nc);
         continue;
       }
-      const double theta = a[2] + t * dtheta;
-      const double c = std::cos(theta), sn = std::sin(theta);
       for (std::size_t k = 0; k < nc; ++k) {
         const double o = circles_[k].center_m.x();
         const double px = x + o * c, py = y + o * sn;
