@@ -65,8 +65,13 @@ void SiteDistanceTransform::InitRing() {
   const std::int32_t wall_key = ring_sites_ ? 0 : kKeyFar;
   key_row_[kKeyPadLeft - 1] = wall_key;
   key_row_[static_cast<std::size_t>(kKeyPadLeft + width)] = wall_key;
+  // Changes not yet propagated are dropped (the caller rebuilds from its own sites).
   heap_.clear();
   pending_.clear();
+  raise_stack_.clear();
+  pass_stack_.clear();
+  raised_.clear();
+  border_.clear();
 }
 
 void SiteDistanceTransform::Reset(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
@@ -365,9 +370,10 @@ void SiteDistanceTransform::SolveRowEnvelope(int y, const std::int32_t* nearest_
 }
 
 // A 4-ary min-heap on the key (shallower than a binary one: fewer moves per push and pop).
-void SiteDistanceTransform::Push(std::int32_t key, std::uint32_t p) {
+void SiteDistanceTransform::Push(std::int32_t key, std::uint32_t p, Label site) {
   std::size_t i = heap_.size();
-  heap_.push_back(Entry{key, p});
+  const Entry e{key, p, site};
+  heap_.push_back(e);
   Entry* h = heap_.data();
   while (i > 0) {
     const std::size_t parent = (i - 1) >> 2;
@@ -375,7 +381,7 @@ void SiteDistanceTransform::Push(std::int32_t key, std::uint32_t p) {
     h[i] = h[parent];
     i = parent;
   }
-  h[i] = Entry{key, p};
+  h[i] = e;
 }
 
 SiteDistanceTransform::Entry SiteDistanceTransform::Pop() {
@@ -409,89 +415,279 @@ SiteDistanceTransform::Entry SiteDistanceTransform::Pop() {
 void SiteDistanceTransform::AddSite(int x, int y) {
   const auto p = static_cast<std::uint32_t>(Pad(x, y));
   if (flags_[p] & kSite) return;
-  flags_[p] = static_cast<std::uint8_t>((flags_[p] | kSite) & ~kRaise);
-  sqdist_[p] = 0;
-  label_[p] = Label{static_cast<std::int16_t>(x), static_cast<std::int16_t>(y)};
-  Push(0, p);
+  // The cell keeps its old distance and label until the raise phase of Propagate is done.
+  flags_[p] = static_cast<std::uint8_t>(flags_[p] | kSite | kFresh);
+  Push(0, p, Label{static_cast<std::int16_t>(x), static_cast<std::int16_t>(y)});
   pending_.push_back(p);
 }
 
 void SiteDistanceTransform::RemoveSite(int x, int y) {
   const auto p = static_cast<std::uint32_t>(Pad(x, y));
   if (!(flags_[p] & kSite)) return;
-  flags_[p] = static_cast<std::uint8_t>((flags_[p] & ~kSite) | kRaise);
-  sqdist_[p] = kInfSq;
-  label_[p] = kNone;
-  Push(0, p);
+  flags_[p] = static_cast<std::uint8_t>(flags_[p] & ~(kSite | kFresh));
+  if (!(flags_[p] & kRaise) && label_[p].x == x && label_[p].y == y) {
+    // Raised by Propagate (its label, itself, is kept until then).
+    flags_[p] = static_cast<std::uint8_t>(flags_[p] | kRaise);
+    raise_stack_.push_back(RaiseEntry{p, label_[p], false});
+  }
   pending_.push_back(p);
 }
 
-void SiteDistanceTransform::Propagate(std::vector<std::uint32_t>* changed) {
-  for (std::uint32_t p : pending_) MarkChanged(p, changed);
-  pending_.clear();
-  while (!heap_.empty()) {
-    const Entry e = Pop();
-    if (flags_[e.p] & kRaise) {
-      Raise(e.p, changed);
-    } else if (e.key == sqdist_[e.p] && LabelIsSite(label_[e.p])) {
-      Lower(e.p, changed);
-    }
-  }
+// Exactness. Offering each cell's label to its 8 neighbours alone is not exact: a cell c whose
+// nearest site is s can have its neighbours towards s all nearer to other sites (the lattice
+// points of s's convex Voronoi region need not be 8-connected), so s never reaches c. But the
+// digital straight segment from s to c (one cell per step of the major axis, the minor
+// coordinate rounded) is an 8-connected path of cells each within half a cell, along the minor
+// axis, of the real segment — whose points other than c lie in the interior of s's (convex)
+// Voronoi region. So s is carried along every such path if each cell of it that rejects s (it has
+// a better site o) passes s on to its neighbours farther from s, provided the cell could be on
+// such a path: some point less than half a cell from it along the minor axis is strictly closer
+// to s than to o. With f(q) = |q - s|^2 - |q - o|^2, which is affine, that is
+// f(n) < |(o - s)_minor| (MayPassThrough). Strict: in front of a straight wall the neighbouring
+// wall cells' regions end exactly half a cell away, and must not pass through every cell there.
+// The test holds for o = any site, so it may be checked with whatever label the cell has at the
+// time. Passing on only to farther cells makes the paths finite; each (cell, site) pair passes
+// once.
+//
+// The slack |(o - s)_minor| for the cell at offset (ax, ay) from s: a cell of a digital segment
+// other than on an exact diagonal has the segment's major axis as its own (|minor offset| <=
+// |major offset|, rounded); on a diagonal either axis may be the minor one.
+inline std::int64_t PassSlack(std::int64_t ax, std::int64_t ay, Label l, Label s) {
+  const std::int64_t sx = std::abs(l.x - s.x);
+  const std::int64_t sy = std::abs(l.y - s.y);
+  ax = std::abs(ax);
+  ay = std::abs(ay);
+  return ax > ay ? sy : (ay > ax ? sx : std::max(sx, sy));
 }
 
-void SiteDistanceTransform::Raise(std::uint32_t p, std::vector<std::uint32_t>* changed) {
-  flags_[p] = static_cast<std::uint8_t>(flags_[p] & ~kRaise);
+bool SiteDistanceTransform::MayPassThrough(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label o,
+                                           std::int64_t d) const {
+  const Label l = label_[n];
+  if (l.x == kNoLabel) return false;  // beyond the cap: so is every farther cell of the path
+  return d - sqdist_[n] < PassSlack(ax, ay, l, o);
+}
+
+// Fibonacci hashing: the top bits of key * 2^64 / golden ratio (they depend on all of the key).
+inline std::size_t PassSlot(std::uint64_t key, int shift) {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
+}
+
+bool SiteDistanceTransform::FirstPassThrough(std::uint32_t n, Label o) {
+  if (passed_.empty()) {
+    passed_.assign(std::size_t{1} << 12, kEmptySlot);
+    passed_shift_ = 64 - 12;
+  }
+  if (2 * (passed_used_.size() + 1) > passed_.size()) {
+    // Grow: rehash the used slots into a table twice the size.
+    std::vector<std::uint64_t> old;
+    old.reserve(passed_used_.size());
+    for (std::uint32_t i : passed_used_) old.push_back(passed_[i]);
+    passed_.assign(2 * passed_.size(), kEmptySlot);
+    --passed_shift_;
+    passed_used_.clear();
+    const std::size_t mask = passed_.size() - 1;
+    for (std::uint64_t k : old) {
+      std::size_t i = PassSlot(k, passed_shift_);
+      while (passed_[i] != kEmptySlot) i = (i + 1) & mask;
+      passed_[i] = k;
+      passed_used_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  const std::uint64_t key = (static_cast<std::uint64_t>(n) << 32) |
+                            (static_cast<std::uint64_t>(static_cast<std::uint16_t>(o.x)) << 16) |
+                            static_cast<std::uint64_t>(static_cast<std::uint16_t>(o.y));
+  const std::size_t mask = passed_.size() - 1;
+  std::size_t i = PassSlot(key, passed_shift_);
+  while (passed_[i] != kEmptySlot) {
+    if (passed_[i] == key) return false;
+    i = (i + 1) & mask;
+  }
+  passed_[i] = key;
+  passed_used_.push_back(static_cast<std::uint32_t>(i));
+  return true;
+}
+
+void SiteDistanceTransform::ClearPassThroughSet() {
+  for (std::uint32_t i : passed_used_) passed_[i] = kEmptySlot;
+  passed_used_.clear();
+}
+
+// Two phases. 1: every cell whose label is a removed site is raised, and its labelled neighbours
+// queued to refill it. The cells labelled with a removed site r are those of r's Voronoi region,
+// which (see above) need not be 8-connected: the raise follows r also through the cells that may
+// lie on a digital segment from r into its region, tested as in the lower wave. Throughout this
+// phase every cell keeps its previous (exact) distance and label — raised cells are only flagged,
+// added sites not yet written — so that test is made against the previous state, in which r's
+// region was defined. 2: the raised cells are cleared, the added sites written, and the lower
+// wave runs in order of squared distance from the added sites, the raised region's border and
+// the wall.
+void SiteDistanceTransform::Propagate(std::vector<std::uint32_t>* changed) {
+  for (std::uint32_t p : pending_) MarkChanged(p, changed);
+  while (!raise_stack_.empty()) {
+    const RaiseEntry e = raise_stack_.back();
+    raise_stack_.pop_back();
+    if (!e.pass) {
+      if (flags_[e.p] & kSite) {  // removed and added again: nothing to raise
+        flags_[e.p] = static_cast<std::uint8_t>(flags_[e.p] & ~kRaise);
+        continue;
+      }
+      raised_.push_back(e.p);
+    }
+    RaiseScan(e.p, e.site, e.pass, changed);
+  }
+  ClearPassThroughSet();
+  for (std::uint32_t p : raised_) {
+    flags_[p] = static_cast<std::uint8_t>(flags_[p] & ~kRaise);
+    sqdist_[p] = kInfSq;
+    label_[p] = kNone;
+  }
+  const auto ustride = static_cast<std::uint32_t>(stride_);
+  for (std::uint32_t p : pending_) {
+    if (!(flags_[p] & kFresh)) continue;
+    flags_[p] = static_cast<std::uint8_t>(flags_[p] & ~kFresh);
+    sqdist_[p] = 0;
+    label_[p] = Label{static_cast<std::int16_t>(p % ustride - 1), static_cast<std::int16_t>(p / ustride - 1)};
+  }
+  pending_.clear();
+  // The raised cells next to the wall are offered the wall cells.
+  if (ring_sites_) {
+    for (std::uint32_t p : raised_) {
+      const int px = static_cast<int>(p % ustride) - 1;
+      const int py = static_cast<int>(p / ustride) - 1;
+      if (sqdist_[p] == 0 || (px > 0 && py > 0 && px < width_ - 1 && py < height_ - 1)) continue;
+      for (int k = 0; k < 8; ++k) {
+        const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(p) + offsets_[k]);
+        if (!(flags_[n] & kRing)) continue;
+        const Label ln = label_[n];
+        Offer(p, px - ln.x, py - ln.y, ln, Sq(px - ln.x) + Sq(py - ln.y), changed);
+      }
+    }
+  }
+  // A border cell may lie on a digital segment into the raised region from a neighbour's site
+  // without having that site itself: offer it its neighbours' sites (to pass them through).
+  for (std::uint32_t b : border_) {
+    flags_[b] = static_cast<std::uint8_t>(flags_[b] & ~kBorder);
+    const Label lb = label_[b];
+    if (!LabelIsSite(lb)) continue;
+    const int bx = static_cast<int>(b % ustride) - 1;
+    const int by = static_cast<int>(b / ustride) - 1;
+    for (int k = 0; k < 8; ++k) {
+      const auto m = static_cast<std::uint32_t>(static_cast<std::int64_t>(b) + offsets_[k]);
+      const Label lm = label_[m];
+      if ((lm.x == lb.x && lm.y == lb.y) || !LabelIsSite(lm)) continue;
+      Offer(b, bx - lm.x, by - lm.y, lm, Sq(bx - lm.x) + Sq(by - lm.y), changed);
+    }
+  }
+  raised_.clear();
+  border_.clear();
+  // Passing a site through a cell does not depend on the order (MayPassThrough holds for any
+  // label the cell may have), so those entries go on a stack, drained after each heap entry.
+  for (;;) {
+    while (!pass_stack_.empty()) {
+      const Entry e = pass_stack_.back();
+      pass_stack_.pop_back();
+      Lower(e.p, e.site, e.key, /*own=*/false, changed);
+    }
+    if (heap_.empty()) break;
+    const Entry e = Pop();
+    if (!LabelIsSite(e.site)) continue;  // queued before its site was removed
+    const Label l = label_[e.p];
+    const bool own = e.key == sqdist_[e.p] && e.site.x == l.x && e.site.y == l.y;
+    Lower(e.p, e.site, e.key, own, changed);
+  }
+  ClearPassThroughSet();
+}
+
+// Whether the raise of the removed site r must pass through cell n (at squared distance d from
+// r): n may lie on a digital segment from r into r's region, by MayPassThrough's test against
+// n's label in the previous state (a site of the previous state, even if removed now).
+bool SiteDistanceTransform::MayPassRaise(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label r,
+                                         std::int64_t d) const {
+  return MayPassThrough(n, ax, ay, r, d);
+}
+
+// Raise work at p for the removed site r. Not `pass` (p was labelled r): every neighbour labelled
+// with a removed site is raised, every other labelled one becomes a border cell. Then (and only
+// this when `pass`) the raise of r passes on to the neighbours farther from r that may lie on a
+// digital segment from r (raising those labelled with a removed site).
+void SiteDistanceTransform::RaiseScan(std::uint32_t p, Label r, bool pass, std::vector<std::uint32_t>* changed) {
   const int px = static_cast<int>(p % static_cast<std::uint32_t>(stride_)) - 1;
   const int py = static_cast<int>(p / static_cast<std::uint32_t>(stride_)) - 1;
+  const std::int64_t ox = px - r.x;
+  const std::int64_t oy = py - r.y;
+  const std::int64_t d_p = Sq(ox) + Sq(oy);
   for (int k = 0; k < 8; ++k) {
     const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(p) + offsets_[k]);
     const std::uint8_t fn = flags_[n];
-    if (fn & kRaise) continue;
+    if (fn & kRing) continue;
     const Label ln = label_[n];
-    if (ln.x == kNoLabel) continue;
-    if (fn & kRing) {
-      // A wall cell: it is its own nearest site; offer it to p directly.
-      const std::int64_t d = Sq(px - ln.x) + Sq(py - ln.y);
-      if (Better(d, ln, sqdist_[p], label_[p]) && d <= max_sqdist_) {
-        sqdist_[p] = static_cast<std::int32_t>(d);
-        label_[p] = ln;
-        Push(sqdist_[p], p);
-        MarkChanged(p, changed);
+    if (ln.x == kNoLabel) continue;  // beyond the cap
+    const std::int64_t d = Sq(ox + kDx[k]) + Sq(oy + kDy[k]);
+    const bool farther = d > d_p;
+    if (pass && !farther) continue;
+    if (!(fn & kRaise)) {
+      if (!LabelIsSite(ln)) {
+        flags_[n] = static_cast<std::uint8_t>(fn | kRaise);
+        MarkChanged(n, changed);
+        raise_stack_.push_back(RaiseEntry{n, ln, false});
+      } else if (!pass && !(fn & kBorder)) {
+        // Labels do not change during the raise phase: one entry per border cell suffices.
+        flags_[n] = static_cast<std::uint8_t>(fn | kBorder);
+        Push(sqdist_[n], n, ln);
+        border_.push_back(n);
       }
-      continue;
     }
-    Push(sqdist_[n], n);
-    if (!LabelIsSite(ln)) {
-      sqdist_[n] = kInfSq;
-      label_[n] = kNone;
-      flags_[n] = static_cast<std::uint8_t>(fn | kRaise);
-      MarkChanged(n, changed);
-    }
+    // Labelled r itself: raised, and scanned in full, anyway.
+    if (farther && !(ln.x == r.x && ln.y == r.y) && MayPassRaise(n, ox + kDx[k], oy + kDy[k], r, d) &&
+        FirstPassThrough(n, r))
+      raise_stack_.push_back(RaiseEntry{n, r, true});
   }
 }
 
-void SiteDistanceTransform::Lower(std::uint32_t p, std::vector<std::uint32_t>* changed) {
-  const Label o = label_[p];
+// Offers site o at squared distance d to the inner cell n: n takes it when it is
+// better (then n propagates it when popped), else o is queued to pass through n when n may lie
+// on a digital segment from o into o's region (see MayPassThrough).
+inline void SiteDistanceTransform::Offer(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label o, std::int64_t d,
+                                         std::vector<std::uint32_t>* changed) {
+  if (d > max_sqdist_) return;
+  const std::int32_t cur = sqdist_[n];
+  if (d < cur || (d == cur && (o.x < label_[n].x || (o.x == label_[n].x && o.y < label_[n].y)))) {
+    sqdist_[n] = static_cast<std::int32_t>(d);
+    label_[n] = o;
+    Push(sqdist_[n], n, o);
+    MarkChanged(n, changed);
+    return;
+  }
+  if (MayPassThrough(n, ax, ay, o, d) && FirstPassThrough(n, o)) pass_stack_.push_back(Entry{static_cast<std::int32_t>(d), n, o});
+}
+
+// Propagates site o from cell p (at squared distance d_p from it). When o is p's own label
+// (`own`), o is offered to all 8 neighbours; otherwise p passes o through, and only if p may lie
+// on a digital segment from o, to the neighbours farther from o.
+void SiteDistanceTransform::Lower(std::uint32_t p, Label o, std::int64_t d_p, bool own,
+                                  std::vector<std::uint32_t>* changed) {
   const int px = static_cast<int>(p % static_cast<std::uint32_t>(stride_)) - 1;
   const int py = static_cast<int>(p / static_cast<std::uint32_t>(stride_)) - 1;
   // p's offset from its site; |offset| <= 32001 per axis, so squares and sums fit in int64.
   const std::int64_t ox = px - o.x;
   const std::int64_t oy = py - o.y;
+  if (!own && !MayPassThrough(p, ox, oy, o, d_p)) return;
   for (int k = 0; k < 8; ++k) {
     const auto n = static_cast<std::uint32_t>(static_cast<std::int64_t>(p) + offsets_[k]);
     if (flags_[n] & (kRing | kRaise)) continue;
     const std::int64_t d = Sq(ox + kDx[k]) + Sq(oy + kDy[k]);
-    const std::int32_t cur = sqdist_[n];
-    if (d > cur) continue;  // the common case: no improvement
-    if (d == cur) {
+    if (!own && d <= d_p) continue;
+    // The common cases: n has o already, or o is no better and too far for MayPassThrough (its
+    // slack is |l - o|_inf <= |l - n|_inf + |n - o|_inf for n's label l, so slack^2 <=
+    // 2 (sqdist(n) + d)).
+    const std::int64_t cur = sqdist_[n];
+    const std::int64_t excess = d - cur;
+    if (excess >= 0) {
+      if (excess * excess >= 2 * (cur + d)) continue;
       const Label l = label_[n];
-      if (!(o.x < l.x || (o.x == l.x && o.y < l.y))) continue;
+      if (l.x == o.x && l.y == o.y) continue;
     }
-    if (d > max_sqdist_) continue;
-    sqdist_[n] = static_cast<std::int32_t>(d);
-    label_[n] = o;
-    Push(sqdist_[n], n);
-    MarkChanged(n, changed);
+    Offer(n, ox + kDx[k], oy + kDy[k], o, d, changed);
   }
 }
 

@@ -58,6 +58,8 @@ enum : std::uint8_t {
   kRing = 2,     // the cell belongs to the padding ring around the grid
   kRaise = 4,    // pending raise in the wavefront
   kChanged = 8,  // already recorded in the changed list of the current propagation
+  kFresh = 16,   // made a site since the last propagation
+  kBorder = 32,  // queued as a border cell of the raised region in the current propagation
 };
 
 /// Squared distances (cells^2) and nearest-site labels of every cell of a width x height grid,
@@ -120,11 +122,15 @@ class SiteDistanceTransform {
   std::int32_t* mutable_sqdist_data() { return sqdist_.data(); }
 
  private:
+  // A wavefront entry: cell p offered site `site` at squared distance key. When popped, p
+  // propagates the site to its neighbours if it is still p's label (a lower entry), or passes it
+  // through (see Offer) if p has a better one by then.
   struct Entry {
     std::int32_t key;
     std::uint32_t p;
+    Label site;
   };
-  void Push(std::int32_t key, std::uint32_t p);
+  void Push(std::int32_t key, std::uint32_t p, Label site);
   Entry Pop();
   void MarkChanged(std::uint32_t p, std::vector<std::uint32_t>* changed) {
     if ((flags_[p] & kChanged) == 0) {
@@ -135,8 +141,19 @@ class SiteDistanceTransform {
   bool LabelIsSite(Label l) const {
     return l.x != kNoLabel && (flags_[Pad(l.x, l.y)] & kSite) != 0;
   }
-  void Raise(std::uint32_t p, std::vector<std::uint32_t>* changed);
-  void Lower(std::uint32_t p, std::vector<std::uint32_t>* changed);
+  struct RaiseEntry {
+    std::uint32_t p;
+    Label site;  // the removed site whose cells are being raised (p's old label)
+    bool pass;   // false: raise p; true: pass the raise of `site` through p
+  };
+  void RaiseScan(std::uint32_t p, Label r, bool pass, std::vector<std::uint32_t>* changed);
+  bool MayPassRaise(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label r, std::int64_t d) const;
+  void Lower(std::uint32_t p, Label o, std::int64_t d_p, bool own, std::vector<std::uint32_t>* changed);
+  void Offer(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label o, std::int64_t d,
+             std::vector<std::uint32_t>* changed);
+  bool MayPassThrough(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label o, std::int64_t d) const;
+  bool FirstPassThrough(std::uint32_t n, Label o);
+  void ClearPassThroughSet();
   void InitRing();
   bool SolveRowWindowed(int y, const std::int32_t* nearest_row);
   void SolveRowEnvelope(int y, const std::int32_t* nearest_row);
@@ -151,6 +168,16 @@ class SiteDistanceTransform {
   std::vector<std::uint8_t> flags_;
   std::vector<Entry> heap_;                  // 4-ary min-heap on key
   std::vector<std::uint32_t> pending_;       // cells touched by AddSite/RemoveSite
+  // (cell, site) pairs already passed through in the current Propagate (open addressing; empty
+  // slots hold kEmptySlot), and the used slots, to clear them afterwards.
+  static constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};
+  std::vector<std::uint64_t> passed_;
+  std::vector<std::uint32_t> passed_used_;
+  int passed_shift_ = 64;
+  std::vector<Entry> pass_stack_;         // sites to pass through cells (order-free)
+  std::vector<RaiseEntry> raise_stack_;   // pending raise work of the current propagation
+  std::vector<std::uint32_t> raised_;     // cells raised in the current propagation
+  std::vector<std::uint32_t> border_;     // labelled cells next to raised ones
   // Scratch for FullBuild / SolveRow.
   std::vector<std::int32_t> column_site_row_;  // per inner cell: nearest site row at or above it
   std::vector<std::int32_t> column_below_;     // per column: nearest site row strictly below

@@ -1,6 +1,7 @@
 // Incremental updates (Occupy / Clear / ExchangeObstacles + Update) against the full rebuild.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <random>
 #include <vector>
@@ -111,6 +112,32 @@ TEST(DistanceMapIncremental, AgreesWithFullRebuildAfterRandomBatches) {
   EXPECT_LE(static_cast<double>(total.differing), 0.0005 * static_cast<double>(total.cells));
   // Labels follow the same tie rule in both paths, so the diagram agrees too (measured: exactly).
   EXPECT_LE(static_cast<double>(total.voronoi_differing), 0.0005 * static_cast<double>(total.cells));
+}
+
+// The same comparison on larger maps with more batches, for local soak runs
+// (--gtest_also_run_disabled_tests; slow in Debug). RTEB_VORONOI_SOAK_SIDE sets the largest side.
+TEST(DistanceMapIncremental, DISABLED_SoakLargeMaps) {
+  const char* env = std::getenv("RTEB_VORONOI_SOAK_SIDE");
+  const int largest = env != nullptr ? std::atoi(env) : 500;
+  Mismatch total;
+  for (std::uint32_t seed = 21; seed <= 28; ++seed) {
+    DistanceMap::Options o;
+    o.outside = seed % 2 == 0 ? OutsideMapPolicy::kWall : OutsideMapPolicy::kFree;
+    o.prune_spurs = seed % 3 == 0;
+    o.unknown_cells = seed % 4 == 1 ? UnknownCellPolicy::kFree : UnknownCellPolicy::kObstacle;
+    if (seed % 4 == 3) o.max_distance_m = 1.5;
+    const int side = 200 + static_cast<int>(seed - 21) * (largest - 200) / 7;
+    const Mismatch m = RunBatches(side, seed, 400, o);
+    total.max_abs_cells = std::max(total.max_abs_cells, m.max_abs_cells);
+    total.differing += m.differing;
+    total.cells += m.cells;
+    total.voronoi_differing += m.voronoi_differing;
+    total.field_max_abs = std::max(total.field_max_abs, m.field_max_abs);
+  }
+  Report("incremental vs full, large maps", total);
+  EXPECT_EQ(total.differing, 0);
+  EXPECT_EQ(total.voronoi_differing, 0);
+  EXPECT_EQ(total.field_max_abs, 0.0);
 }
 
 TEST(DistanceMapIncremental, MaxDistanceCap) {

@@ -128,9 +128,10 @@ struct DistanceMapOptions {
 ///   Sprunk and Burgard, "Improved updating of Euclidean distance maps and Voronoi diagrams"
 ///   (IROS 2010): a raise/lower wavefront over the cells whose nearest obstacle changes, then
 ///   the Voronoi diagram, d_vor (the same wavefront on the Voronoi sites) and the field are
-///   refreshed where they changed. Like all 8-neighbour label propagation it is not always exact
-///   (a cell's nearest obstacle may not be any neighbour's); docs/voronoi.md gives the measured
-///   disagreement with the full rebuild.
+///   refreshed where they changed. Plain 8-neighbour label propagation is not exact (a cell's
+///   nearest obstacle may not be any neighbour's); the wavefront also passes sites through the
+///   cells that may lie on a digital segment from a site into its region, and gives the same
+///   values as Build() in every measured case (docs/voronoi.md, "Incremental update").
 ///
 /// Voronoi cells: a free cell c is on the diagram when it has a free 4-neighbour n whose nearest
 /// obstacle is not adjacent (8-neighbourhood) to c's nearest obstacle and c is at least as close
