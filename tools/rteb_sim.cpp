@@ -42,41 +42,38 @@ int main(int argc, char** argv) {
   rteb::sim::SimOptions sim;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)name;
-      return argv[++i];
-    };
+    // The argument after a flag, or null when there is none.
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     const char* v = nullptr;
     double d = 0.0;
     if (a == "--world") {
-      if (!(v = value("--world"))) return Usage("--world needs a value");
+      if (!(v = value())) return Usage("--world needs a value");
       world_spec = v;
     } else if (a == "--seed") {
-      if (!(v = value("--seed")) || !ToDouble(v, &seed) || seed < 0) return Usage("--seed needs a number >= 0");
+      if (!(v = value()) || !ToDouble(v, &seed) || seed < 0) return Usage("--seed needs a number >= 0");
     } else if (a == "--planner") {
-      if (!(v = value("--planner"))) return Usage("--planner needs rteb or teb");
+      if (!(v = value())) return Usage("--planner needs rteb or teb");
       planner_name = v;
       if (planner_name != "rteb" && planner_name != "teb") return Usage("--planner must be rteb or teb");
     } else if (a == "--options") {
-      if (!(v = value("--options"))) return Usage("--options needs a file");
+      if (!(v = value())) return Usage("--options needs a file");
       options_path = v;
     } else if (a == "--rate") {
-      if (!(v = value("--rate")) || !ToDouble(v, &d) || d < 1 || d > 100) return Usage("--rate needs 1..100 Hz");
+      if (!(v = value()) || !ToDouble(v, &d) || d < 1 || d > 100) return Usage("--rate needs 1..100 Hz");
       sim.control_rate_hz = d;
     } else if (a == "--time-limit") {
-      if (!(v = value("--time-limit")) || !ToDouble(v, &d) || d <= 0) return Usage("--time-limit needs seconds > 0");
+      if (!(v = value()) || !ToDouble(v, &d) || d <= 0) return Usage("--time-limit needs seconds > 0");
       sim.time_limit_s = d;
     } else if (a == "--sensor-range") {
-      if (!(v = value("--sensor-range")) || !ToDouble(v, &d) || d <= 0) return Usage("--sensor-range needs metres > 0");
+      if (!(v = value()) || !ToDouble(v, &d) || d <= 0) return Usage("--sensor-range needs metres > 0");
       sim.sensor_range_m = d;
     } else if (a == "--no-gnss") {
       sim.use_gnss = false;
     } else if (a == "--json") {
-      if (!(v = value("--json"))) return Usage("--json needs a file");
+      if (!(v = value())) return Usage("--json needs a file");
       json_path = v;
     } else if (a == "--svg") {
-      if (!(v = value("--svg"))) return Usage("--svg needs a file");
+      if (!(v = value())) return Usage("--svg needs a file");
       svg_path = v;
     } else if (a == "--verbose") {
       sim.verbose = true;

@@ -53,7 +53,6 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
 
   std::vector<double> plan_ms;
   Pose2 estimate = world.start;
-  double last_speed = 0.0;
   int last_direction = 0;
   const double max_time = sim.time_limit_s;
   m.end_reason = "timeout";
@@ -158,7 +157,6 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
       if (last_direction != 0 && direction != last_direction) ++m.direction_changes;
       last_direction = direction;
     }
-    last_speed = v;
     if (FootprintCollides(world.truth, footprint, after)) {
       run.driven.push_back(after);
       run.speeds.push_back(v);
@@ -167,7 +165,6 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
       break;
     }
   }
-  (void)last_speed;
   m.plan_ms_median = Percentile(plan_ms, 0.5);
   m.plan_ms_p95 = Percentile(plan_ms, 0.95);
   m.plan_ms_max = plan_ms.empty() ? 0.0 : *std::max_element(plan_ms.begin(), plan_ms.end());
