@@ -146,6 +146,28 @@ void SiteDistanceTransform::SolveRow(int y, const std::int32_t* nearest_row) {
 
 namespace {
 
+// Writes the n cells of the chunk at x0 from their packed keys (squared distance in the high
+// bits, column offset in the low bits): the squared distance and the nearest site's label, or
+// "none" beyond max_sq. Shared by the portable and the AVX2 row kernels.
+inline __attribute__((always_inline)) void UnpackChunk(const std::int32_t* best, int n, int x0, int y, int w,
+                                                       std::int32_t max_sq, const std::int32_t* nearest_row,
+                                                       std::int32_t* out_d, Label* out_l) {
+  for (int i = 0; i < n; ++i) {
+    const int x = x0 + i;
+    const std::int32_t key = best[i];
+    const std::int32_t d = key >> kKeyShift;
+    const std::int32_t u = x + (key & kKeyLowMask) - kKeyOffset;
+    if (d <= max_sq) {
+      out_d[x] = d;
+      const std::int32_t ly = (u < 0 || u >= w) ? y : nearest_row[u];
+      out_l[x] = Label{static_cast<std::int16_t>(u), static_cast<std::int16_t>(ly)};
+    } else {
+      out_d[x] = kInfSq;
+      out_l[x] = kNone;
+    }
+  }
+}
+
 // d^2(x) = min_u (x - u)^2 + g(u)^2 over the columns u, g(u) = |nearest_row[u] - y|. Each chunk of
 // kChunk cells takes the minimum key over the columns x - k .. x + k for k = 0, 1, 2, ... (plain
 // int32 min over arrays: vectorised, no data-dependent branch per cell) until every cell of the
@@ -181,20 +203,7 @@ inline __attribute__((always_inline)) bool WindowRowBody(std::int32_t* keys, con
       for (int i = 0; i < kChunk; ++i) best[i] = std::min(best[i], kl[i] + left);
       for (int i = 0; i < kChunk; ++i) best[i] = std::min(best[i], kr[i] + right);
     }
-    for (int i = 0; i < n; ++i) {
-      const int x = x0 + i;
-      const std::int32_t key = best[i];
-      const std::int32_t d = key >> kKeyShift;
-      const std::int32_t u = x + (key & kKeyLowMask) - kKeyOffset;
-      if (d <= max_sq) {
-        out_d[x] = d;
-        const std::int32_t ly = (u < 0 || u >= w) ? y : nearest_row[u];
-        out_l[x] = Label{static_cast<std::int16_t>(u), static_cast<std::int16_t>(ly)};
-      } else {
-        out_d[x] = kInfSq;
-        out_l[x] = kNone;
-      }
-    }
+    UnpackChunk(best, n, x0, y, w, max_sq, nearest_row, out_d, out_l);
   }
   return true;
 }
@@ -275,20 +284,7 @@ __attribute__((target("avx2"))) bool WindowRowAvx2(std::int32_t* keys, const std
     }
     _mm256_store_si256(reinterpret_cast<__m256i*>(best), b0);
     _mm256_store_si256(reinterpret_cast<__m256i*>(best + 8), b1);
-    for (int i = 0; i < n; ++i) {
-      const int x = x0 + i;
-      const std::int32_t key = best[i];
-      const std::int32_t d = key >> kKeyShift;
-      const std::int32_t u = x + (key & kKeyLowMask) - kKeyOffset;
-      if (d <= max_sq) {
-        out_d[x] = d;
-        const std::int32_t ly = (u < 0 || u >= w) ? y : nearest_row[u];
-        out_l[x] = Label{static_cast<std::int16_t>(u), static_cast<std::int16_t>(ly)};
-      } else {
-        out_d[x] = kInfSq;
-        out_l[x] = kNone;
-      }
-    }
+    UnpackChunk(best, n, x0, y, w, max_sq, nearest_row, out_d, out_l);
   }
   return true;
 }
