@@ -39,36 +39,14 @@ class Reader {
       : node_(node), section_(std::move(section)), error_(error) {}
 
   void operator()(const char* key, double& v, bool allow_infinity = false) {
-    const YAML::Node n = Take(key);
-    if (!n || !error_->empty()) return;
     double x;
-    try {
-      x = n.as<double>();
-    } catch (const YAML::Exception&) {
-      return Fail(key, "must be a number, got '" + Text(n) + "'");
-    }
+    if (!Convert(key, &x, "a number")) return;
     if (std::isnan(x) || (std::isinf(x) && !(allow_infinity && x > 0)))
-      return Fail(key, "must be finite, got '" + Text(n) + "'");
+      return Fail(key, "must be finite, got '" + Text(node_[key]) + "'");
     v = x;
   }
-  void operator()(const char* key, int& v) {
-    const YAML::Node n = Take(key);
-    if (!n || !error_->empty()) return;
-    try {
-      v = n.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(key, "must be an integer, got '" + Text(n) + "'");
-    }
-  }
-  void operator()(const char* key, bool& v) {
-    const YAML::Node n = Take(key);
-    if (!n || !error_->empty()) return;
-    try {
-      v = n.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(key, "must be true or false, got '" + Text(n) + "'");
-    }
-  }
+  void operator()(const char* key, int& v) { Convert(key, &v, "an integer"); }
+  void operator()(const char* key, bool& v) { Convert(key, &v, "true or false"); }
   void operator()(const char* key, std::string& v) {
     const YAML::Node n = Take(key);
     if (!n || !error_->empty()) return;
@@ -113,6 +91,20 @@ class Reader {
   }
 
  private:
+  // Reads `key` as a T into *out; false when it is absent, an error was already recorded, or
+  // it does not convert (then the error says it "must be <what>").
+  template <typename T>
+  bool Convert(const char* key, T* out, const char* what) {
+    const YAML::Node n = Take(key);
+    if (!n || !error_->empty()) return false;
+    try {
+      *out = n.as<T>();
+      return true;
+    } catch (const YAML::Exception&) {
+      Fail(key, std::string("must be ") + what + ", got '" + Text(n) + "'");
+      return false;
+    }
+  }
   YAML::Node Take(const char* key) {
     taken_.insert(key);
     return node_[key];
