@@ -54,6 +54,13 @@ int RegisterAll() {
                                  })
         ->Unit(benchmark::kMillisecond);
   }
+  for (const char* name : kScenarios) {
+    benchmark::RegisterBenchmark((std::string("BM_HybridAStarObstacleAware/") + name).c_str(),
+                                 [name](benchmark::State& st) {
+                                   RunScenario(st, name, HybridAStarHeuristic::kObstacleAware);
+                                 })
+        ->Unit(benchmark::kMillisecond);
+  }
   return 0;
 }
 const int kRegistered = RegisterAll();

@@ -25,6 +25,7 @@ const char* ToString(HybridAStarHeuristic heuristic) {
   switch (heuristic) {
     case HybridAStarHeuristic::kPaper: return "paper";
     case HybridAStarHeuristic::kAdmissible: return "admissible";
+    case HybridAStarHeuristic::kObstacleAware: return "obstacle_aware";
   }
   return "invalid";
 }
@@ -71,10 +72,12 @@ bool HybridAStar::Options::IsValid(std::string* why) const {
   if (!nonnegative(steering_weight)) return fail("steering_weight (lambda_s) must be finite and >= 0");
   if (!nonnegative(steering_change_weight)) return fail("steering_change_weight (lambda_sc) must be finite and >= 0");
   if (!nonnegative(gear_switch_penalty)) return fail("gear_switch_penalty must be finite and >= 0");
-  if (heuristic != HybridAStarHeuristic::kPaper && heuristic != HybridAStarHeuristic::kAdmissible)
-    return fail("heuristic must be kPaper or kAdmissible");
+  if (heuristic != HybridAStarHeuristic::kPaper && heuristic != HybridAStarHeuristic::kAdmissible &&
+      heuristic != HybridAStarHeuristic::kObstacleAware)
+    return fail("heuristic must be kPaper, kAdmissible or kObstacleAware");
   if (!positive(heuristic_weight)) return fail("heuristic_weight (lambda_heu) must be finite and > 0");
   if (!(std::isfinite(tie_breaking) && tie_breaking >= 1.0)) return fail("tie_breaking (eta) must be finite and >= 1");
+  if (!positive(heuristic_cell_m)) return fail("heuristic_cell_m must be finite and > 0");
   if (!positive(xy_bin_m)) return fail("xy_bin_m must be finite and > 0");
   if (heading_bins < 4 || heading_bins > 3600) return fail("heading_bins must be in [4, 3600]");
   if (!positive(collision_step_m)) return fail("collision_step_m must be finite and > 0");
@@ -133,9 +136,12 @@ struct HybridAStar::Impl {
   std::vector<int> chain;
   std::vector<double> ray_clearance;
 
-  // Per-call state.
+  // Per-search state (kept so that a search whose budget ran out can be resumed).
   const CollisionChecker* checker = nullptr;
+  Pose2 start;
   Pose2 goal;
+  bool resumable = false;
+  HybridAStarStatistics totals;  // of the search so far, over Plan and every Resume
   double bin_m = 0.5;
   double heading_bin_rad = 0.0;
   double heuristic_scale = 1.0;  // lambda_heu * eta
@@ -278,11 +284,15 @@ struct HybridAStar::Impl {
   double Heuristic(double x, double y, double theta) const {
     if (options.heuristic == HybridAStarHeuristic::kPaper)
       return heuristic_scale * std::sqrt((x - goal.x()) * (x - goal.x()) + (y - goal.y()) * (y - goal.y()));
+    if (options.heuristic == HybridAStarHeuristic::kObstacleAware) return heuristic_scale * obstacle.Distance(x, y);
     const double planar = obstacle.Lookup(x, y);
     if (!std::isfinite(planar)) return planar;
     const double lambda = std::min(options.forward_weight, options.backward_weight);
     return options.tie_breaking * lambda * std::max(planar, rs.Distance(Pose2(x, y, theta), goal));
   }
+
+  // Expands nodes until the goal, an empty open list or this call's budget; fills `result`.
+  void Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* result);
 
   bool InGoalTolerance(const Node& n) const {
     return std::hypot(n.x - goal.x(), n.y - goal.y()) <= options.goal_position_tolerance_m &&
@@ -387,6 +397,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   const auto t0 = Clock::now();
   Impl& s = *impl_;
   const Options& o = s.options;
+  s.resumable = false;
   HybridAStarResult result;
   auto elapsed = [&t0]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   auto fail = [&](HybridAStarStatus status, const std::string& message) {
@@ -405,6 +416,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
         bounds.resolution_m > 0.0))
     return fail(HybridAStarStatus::kInvalidInput, "the collision checker's map bounds are empty or not finite");
   s.checker = &checker;
+  s.start = start;
   s.goal = goal;
   s.checks = 0;
   if (!bounds.Contains(start.x(), start.y())) return fail(HybridAStarStatus::kStartOutsideMap, "the start position lies outside the map");
@@ -422,6 +434,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   if (o.heuristic == HybridAStarHeuristic::kAdmissible) {
     s.obstacle.Build(checker, bounds, s.bin_m, goal);
     if (!std::isfinite(s.obstacle.Lookup(start.x(), start.y())))
+      return fail(HybridAStarStatus::kNoPath, "the goal cannot be reached: obstacles separate it from the start");
+  } else if (o.heuristic == HybridAStarHeuristic::kObstacleAware) {
+    const double cell = std::max(1.0, std::round(o.heuristic_cell_m / bounds.resolution_m)) * bounds.resolution_m;
+    s.obstacle.Build(checker, bounds, cell, goal);
+    if (!std::isfinite(s.obstacle.Distance(start.x(), start.y())))
       return fail(HybridAStarStatus::kNoPath, "the goal cannot be reached: obstacles separate it from the start");
   }
 
@@ -443,17 +460,49 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     result.statistics.nodes_generated = 1;
   }
 
-  HybridAStarStatistics& stats = result.statistics;
+  s.totals = result.statistics;
+  s.Search(t0, cancel, &result);
+  return result;
+}
+
+bool HybridAStar::CanResume() const { return impl_->resumable; }
+const Pose2& HybridAStar::search_start() const { return impl_->start; }
+const Pose2& HybridAStar::search_goal() const { return impl_->goal; }
+
+HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const CancelPredicate& cancel) {
+  const auto t0 = Clock::now();
+  Impl& s = *impl_;
+  if (!s.resumable) {
+    HybridAStarResult result;
+    result.message = "Resume: no search to continue (the last one did not run out of its budget)";
+    return result;
+  }
+  s.checker = &checker;
+  HybridAStarResult result;
+  s.Search(t0, cancel, &result);
+  return result;
+}
+
+void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* out) {
+  Impl& s = *this;
+  const Options& o = s.options;
+  HybridAStarResult& result = *out;
+  const double step = s.rays_step;
+  auto elapsed = [&t0]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  s.resumable = false;
+  const int expansions_before = s.totals.expansions;
+  HybridAStarStatistics& stats = s.totals;
   int found = -1;
   ReedsSheppPath shot;
   bool found_by_shot = false;
   while (true) {
-    if (stats.expansions >= o.max_expansions) {
+    const int expanded = stats.expansions - expansions_before;
+    if (expanded >= o.max_expansions) {
       result.status = HybridAStarStatus::kBudgetExhausted;
       result.message = "the expansion budget (max_expansions = " + std::to_string(o.max_expansions) + ") ran out";
       break;
     }
-    if ((stats.expansions & 31) == 31) {
+    if ((expanded & 31) == 31) {
       if (elapsed() > o.max_planning_time_s) {
         result.status = HybridAStarStatus::kBudgetExhausted;
         result.message = "the time budget (max_planning_time_s) ran out";
@@ -480,7 +529,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     if (o.analytic_shot_interval > 0 && stats.expansions % o.analytic_shot_interval == 0) {
       ++stats.analytic_shots;
       const Pose2 from(node.x, node.y, node.theta);
-      const ReedsSheppPath candidate = s.rs.Shortest(from, goal);
+      const ReedsSheppPath candidate = s.rs.Shortest(from, s.goal);
       bool free = candidate.valid();
       bool reverse_ok = true;
       Pose2 q = from;
@@ -556,7 +605,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     }
   }
 
-  if (found >= 0) s.Finish(found, found_by_shot ? &shot : nullptr, start, &result);
+  if (found >= 0) {
+    const HybridAStarStatistics search = stats;  // Finish fills the path's figures
+    result.statistics = search;
+    s.Finish(found, found_by_shot ? &shot : nullptr, s.start, &result);
+  }
   if (o.record_search_tree) {
     for (const Node& n : s.nodes) {
       if (n.parent < 0) continue;
@@ -565,9 +618,13 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
                                     n.direction > 0 ? Direction::kForward : Direction::kReverse});
     }
   }
-  stats.collision_checks = s.checks;
-  stats.planning_time_s = elapsed();
-  return result;
+  if (result.status == HybridAStarStatus::kBudgetExhausted) s.resumable = true;
+  if (found < 0) {
+    const HybridAStarStatistics search = stats;
+    result.statistics = search;
+  }
+  result.statistics.collision_checks = s.checks;
+  result.statistics.planning_time_s = elapsed();
 }
 
 }  // namespace rteb

@@ -72,5 +72,11 @@ double ObstacleHeuristic::Lookup(double x_m, double y_m) const {
   return std::max(0.0, (static_cast<double>(d) / 1.0824 - 2.0) * cell_m_);
 }
 
+double ObstacleHeuristic::Distance(double x_m, double y_m) const {
+  const int c = CellOf(x_m, y_m);
+  if (c < 0) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(dist_[static_cast<std::size_t>(c)]) * cell_m_;
+}
+
 }  // namespace hybrid_astar_detail
 }  // namespace rteb

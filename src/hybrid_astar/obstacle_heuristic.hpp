@@ -22,6 +22,9 @@ class ObstacleHeuristic {
   /// The lower bound of the remaining path length from (x_m, y_m), metres; +infinity where the
   /// goal cannot be reached.
   double Lookup(double x_m, double y_m) const;
+  /// The grid distance itself (8-connected path length through unblocked cells), metres, without
+  /// the lower-bound correction; +infinity where the goal cannot be reached.
+  double Distance(double x_m, double y_m) const;
 
  private:
   int CellOf(double x_m, double y_m) const;

@@ -134,6 +134,7 @@ TEST(HybridAStarOptions, IsValidNamesTheBrokenField) {
       {"gear_switch_penalty", [](HybridAStar::Options* o) { o->gear_switch_penalty = -1.0; }},
       {"heuristic_weight", [](HybridAStar::Options* o) { o->heuristic_weight = 0.0; }},
       {"tie_breaking", [](HybridAStar::Options* o) { o->tie_breaking = 0.99; }},
+      {"heuristic_cell_m", [](HybridAStar::Options* o) { o->heuristic_cell_m = -0.2; }},
       {"xy_bin_m", [](HybridAStar::Options* o) { o->xy_bin_m = 0.0; }},
       {"heading_bins", [](HybridAStar::Options* o) { o->heading_bins = 2; }},
       {"collision_step_m", [](HybridAStar::Options* o) { o->collision_step_m = 0.0; }},
@@ -176,6 +177,7 @@ TEST(HybridAStarStatus, EveryStatusHasADistinctName) {
   EXPECT_EQ(names.size(), 9u);
   EXPECT_STREQ(ToString(HybridAStarHeuristic::kPaper), "paper");
   EXPECT_STREQ(ToString(HybridAStarHeuristic::kAdmissible), "admissible");
+  EXPECT_STREQ(ToString(HybridAStarHeuristic::kObstacleAware), "obstacle_aware");
   const HybridAStarResult unrun;
   EXPECT_FALSE(unrun.IsSolutionUsable());
   EXPECT_FALSE(unrun.message.empty());
@@ -199,6 +201,30 @@ TEST(HybridAStarScenarios, EveryTwentyMetreScenarioIsSolvedWithTheAdmissibleHeur
     const World w(testing::ScenarioByName(name));
     ExpectGoodPath(w, PlanIn(w, o));
   }
+}
+
+TEST(HybridAStarScenarios, EveryTwentyMetreScenarioIsSolvedWithTheObstacleAwareHeuristic) {
+  HybridAStar::Options o;
+  o.heuristic = HybridAStarHeuristic::kObstacleAware;
+  for (const Vehicle& v : Vehicles()) {
+    for (const std::string& name : testing::TwentyMetreScenarioNames()) {
+      SCOPED_TRACE(name + " / " + v.name);
+      const World w(testing::ScenarioByName(name, v));
+      ExpectGoodPath(w, PlanIn(w, o));
+    }
+  }
+}
+
+// The paper's Euclidean heuristic fills the bins in front of wall50's wall (174 k expansions);
+// the obstacle-aware distance leads the search to the opening.
+TEST(HybridAStarScenarios, ObstacleAwareHeuristicGoesRoundTheWall) {
+  const World w(testing::Wall50());
+  HybridAStar::Options o;
+  o.heuristic = HybridAStarHeuristic::kObstacleAware;
+  o.max_expansions = 5000;
+  const Planned p = PlanIn(w, o);
+  ExpectGoodPath(w, p);
+  EXPECT_LT(p.result.statistics.expansions, 2000) << p.result.BriefReport();
 }
 
 TEST(HybridAStarScenarios, WithoutShotsTheGoalToleranceEndsTheSearch) {
@@ -345,7 +371,8 @@ Scenario EnclosedGoal() {
 }
 
 TEST(HybridAStarFailures, EnclosedGoalHasNoPath) {
-  for (HybridAStarHeuristic h : {HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kAdmissible}) {
+  for (HybridAStarHeuristic h :
+       {HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kAdmissible, HybridAStarHeuristic::kObstacleAware}) {
     const World w(EnclosedGoal());
     HybridAStar::Options o;
     o.heuristic = h;
@@ -381,6 +408,64 @@ TEST(HybridAStarFailures, CancelPredicateStopsTheSearch) {
       planner.Plan(w.scenario.start, w.scenario.goal, *w.checker, [&polls]() { return ++polls >= 2; });
   EXPECT_EQ(r.status, HybridAStarStatus::kCancelled);
   EXPECT_EQ(polls, 2);
+}
+
+// A search spread over many Resume calls (each with a tiny expansion budget) ends exactly where
+// one uninterrupted search does: the same path after the same number of expansions.
+TEST(HybridAStarResume, ResumedSearchEqualsOneUninterruptedSearch) {
+  for (HybridAStarHeuristic h : {HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kObstacleAware}) {
+    SCOPED_TRACE(ToString(h));
+    const World w(testing::NarrowGap());
+    HybridAStar::Options o;
+    o.heuristic = h;
+    o.max_planning_time_s = 120.0;
+    const Planned whole = PlanIn(w, o);
+    ASSERT_EQ(whole.result.status, HybridAStarStatus::kFound) << whole.result.BriefReport();
+    ASSERT_GT(whole.result.statistics.expansions, 20) << "the scenario must need several slices";
+
+    o.max_expansions = 7;
+    HybridAStar sliced(w.scenario.vehicle.model, o);
+    HybridAStarResult r = sliced.Plan(w.scenario.start, w.scenario.goal, *w.checker);
+    int calls = 1;
+    while (r.status == HybridAStarStatus::kBudgetExhausted) {
+      ASSERT_TRUE(sliced.CanResume());
+      EXPECT_EQ(sliced.search_start(), w.scenario.start);
+      EXPECT_EQ(sliced.search_goal(), w.scenario.goal);
+      r = sliced.Resume(*w.checker);
+      ASSERT_LT(++calls, 10000);
+    }
+    ASSERT_EQ(r.status, HybridAStarStatus::kFound) << r.BriefReport();
+    EXPECT_FALSE(sliced.CanResume());
+    EXPECT_GT(calls, 2);
+    EXPECT_EQ(r.statistics.expansions, whole.result.statistics.expansions);
+    EXPECT_EQ(r.statistics.nodes_generated, whole.result.statistics.nodes_generated);
+    ASSERT_EQ(r.path.size(), whole.result.path.size());
+    for (std::size_t i = 0; i < r.path.size(); ++i) {
+      EXPECT_EQ(r.path.poses[i].pose, whole.result.path.poses[i].pose) << "pose " << i;
+      EXPECT_EQ(r.path.poses[i].direction, whole.result.path.poses[i].direction) << "pose " << i;
+    }
+  }
+}
+
+TEST(HybridAStarResume, NothingToResumeIsInvalidInput) {
+  const World w(testing::NarrowGap());
+  HybridAStar planner(w.scenario.vehicle.model);
+  EXPECT_FALSE(planner.CanResume());
+  EXPECT_EQ(planner.Resume(*w.checker).status, HybridAStarStatus::kInvalidInput);
+  // A finished search cannot be resumed either, and a failed Plan drops a resumable one.
+  HybridAStar::Options o;
+  o.max_planning_time_s = 120.0;
+  HybridAStar found(w.scenario.vehicle.model, o);
+  ASSERT_EQ(found.Plan(w.scenario.start, w.scenario.goal, *w.checker).status, HybridAStarStatus::kFound);
+  EXPECT_FALSE(found.CanResume());
+  EXPECT_EQ(found.Resume(*w.checker).status, HybridAStarStatus::kInvalidInput);
+  o.max_expansions = 3;
+  HybridAStar small(w.scenario.vehicle.model, o);
+  ASSERT_EQ(small.Plan(w.scenario.start, w.scenario.goal, *w.checker).status, HybridAStarStatus::kBudgetExhausted);
+  EXPECT_TRUE(small.CanResume());
+  EXPECT_EQ(small.Plan(Pose2(std::nan(""), 0.0, 0.0), w.scenario.goal, *w.checker).status,
+            HybridAStarStatus::kInvalidInput);
+  EXPECT_FALSE(small.CanResume());
 }
 
 }  // namespace

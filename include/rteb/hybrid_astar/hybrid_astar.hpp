@@ -23,6 +23,11 @@ enum class HybridAStarHeuristic {
   /// obstacle-aware Dijkstra distance): a lower bound of the remaining cost (up to the 2-D grid's
   /// discretisation, see docs/hybrid_astar.md), so the search returns near-optimal paths.
   kAdmissible,
+  /// The paper's weighting with the obstacle-aware distance in place of the Euclidean one:
+  /// lambda_heu * eta * D(x, y), D the 2-D Dijkstra distance from the goal through the free
+  /// space (cells of Options::heuristic_cell_m). Greedy like kPaper, but it sees walls, so the
+  /// search goes round them instead of filling every bin in front of them. Not the paper's.
+  kObstacleAware,
 };
 
 /// "paper" or "admissible".
@@ -63,7 +68,8 @@ struct HybridAStarStatistics {
   int analytic_shots = 0;
   /// Calls of the collision checker.
   long long collision_checks = 0;
-  /// Wall-clock time of Plan, seconds (including the heuristic's precomputation).
+  /// Wall-clock time of this Plan (including the heuristic's precomputation) or Resume call,
+  /// seconds.
   double planning_time_s = 0.0;
   /// Length of the returned path along the rear-axle arcs, metres.
   double path_length_m = 0.0;
@@ -149,10 +155,14 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
 
     // ---- Heuristic (paper: lambda_heu = 5.0, eta = 1.0001) ----
     HybridAStarHeuristic heuristic = HybridAStarHeuristic::kPaper;
-    /// lambda_heu (> 0): weight of the paper's Euclidean heuristic (unused by kAdmissible).
+    /// lambda_heu (> 0): weight of the paper's heuristic and of kObstacleAware (unused by
+    /// kAdmissible).
     double heuristic_weight = 5.0;
     /// eta (>= 1): tie-breaking factor on the heuristic.
     double tie_breaking = 1.0001;
+    /// Cell of kObstacleAware's 2-D distance, metres (> 0); rounded to a multiple (>= 1) of the
+    /// map resolution. (kAdmissible uses xy_bin_m.)
+    double heuristic_cell_m = 0.2;
 
     // ---- Search space ----
     /// Edge of an (x, y) bin, metres (> 0); rounded to a multiple (>= 1) of the map resolution.
@@ -202,6 +212,21 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
   /// polled during the search. Never throws for bad input: every failure is a status.
   HybridAStarResult Plan(const Pose2& start, const Pose2& goal, const CollisionChecker& checker,
                          const CancelPredicate& cancel = CancelPredicate());
+
+  /// True when the last Plan or Resume stopped because its budget (max_expansions or
+  /// max_planning_time_s) ran out; the search can then be continued with Resume.
+  bool CanResume() const;
+  /// Continues the search of the last Plan from where its budget ran out, with a fresh budget
+  /// of max_expansions and max_planning_time_s: a search too large for one control cycle can be
+  /// spread over several while the robot waits. The start and goal stay those of that Plan
+  /// (search_start(), search_goal()); `checker` may be the same map updated — poses already
+  /// expanded are not re-checked, so check the returned path against the current map. The
+  /// statistics' expansions, nodes, shots and collision checks count the whole search; the
+  /// planning time this call. Without a search to continue it returns kInvalidInput.
+  HybridAStarResult Resume(const CollisionChecker& checker, const CancelPredicate& cancel = CancelPredicate());
+  /// The start and goal of the last Plan.
+  const Pose2& search_start() const;
+  const Pose2& search_goal() const;
 
   const Options& options() const;
   const AckermannModel& model() const;
