@@ -17,6 +17,10 @@ goal_position_tolerance_m: 0.2
 goal_heading_tolerance_rad: 0.1
 recovery_hold_distance_m: 1
 recovery_curvature_share: 0.85
+recovery_resume_cycles: 10
+recovery_resume_start_m: 0.1
+recovery_resume_heading_rad: 0.1
+recovery_resume_goal_m: 0.5
 brake_factor: 2
 stall_speed_mps: 0.02
 stall_cycles: 10
@@ -90,6 +94,7 @@ hybrid_astar:
   heuristic: paper
   heuristic_weight: 5
   tie_breaking: 1.0001
+  heuristic_cell_m: 0.2
   xy_bin_m: 0.5
   heading_bins: 72
   collision_step_m: 0.05

@@ -1,11 +1,12 @@
 // rteb_sim: one closed-loop run of the planner in a simulated world, with the simulated
 // Ackermann drive and RTK-GPS receiver in the loop. Writes a JSON record and an SVG picture.
 //
-//   rteb_sim --world SPEC [--seed N] [--planner rteb|teb] [--options FILE.yaml]
+//   rteb_sim --world SPEC [--seed N] [--noise-seed N] [--planner rteb|teb] [--options FILE.yaml]
 //            [--rate HZ] [--time-limit S] [--sensor-range M] [--no-gnss]
 //            [--json FILE] [--svg FILE] [--log-cycles] [--verbose] [--print-options]
 //
 // SPEC: density:D | narrow:P | parking:L | map:FILE[:TEST]   (see tools/sim/scenario.hpp)
+// --seed seeds the world generator and, unless --noise-seed is given, the simulated noise.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -19,8 +20,8 @@ namespace {
 int Usage(const char* why) {
   std::fprintf(stderr,
                "rteb_sim: %s\n"
-               "usage: rteb_sim --world SPEC [--seed N] [--planner rteb|teb] [--options FILE.yaml]\n"
-               "                [--rate HZ] [--time-limit S] [--sensor-range M] [--no-gnss]\n"
+               "usage: rteb_sim --world SPEC [--seed N] [--noise-seed N] [--planner rteb|teb]\n"
+               "                [--options FILE.yaml] [--rate HZ] [--time-limit S] [--sensor-range M] [--no-gnss]\n"
                "                [--json FILE] [--svg FILE] [--log-cycles] [--verbose] [--print-options]\n"
                "SPEC: density:D | narrow:P | parking:L | map:FILE[:TEST]\n",
                why);
@@ -37,7 +38,7 @@ bool ToDouble(const char* s, double* out) {
 
 int main(int argc, char** argv) {
   std::string world_spec, planner_name = "rteb", options_path, json_path, svg_path;
-  double seed = 1.0;
+  double seed = 1.0, noise_seed = -1.0;
   bool print_options = false;
   rteb::sim::SimOptions sim;
   for (int i = 1; i < argc; ++i) {
@@ -51,6 +52,9 @@ int main(int argc, char** argv) {
       world_spec = v;
     } else if (a == "--seed") {
       if (!(v = value()) || !ToDouble(v, &seed) || seed < 0) return Usage("--seed needs a number >= 0");
+    } else if (a == "--noise-seed") {
+      if (!(v = value()) || !ToDouble(v, &noise_seed) || noise_seed < 0)
+        return Usage("--noise-seed needs a number >= 0");
     } else if (a == "--planner") {
       if (!(v = value())) return Usage("--planner needs rteb or teb");
       planner_name = v;
@@ -110,8 +114,8 @@ int main(int argc, char** argv) {
   }
   if (world_spec.empty()) return Usage("--world is required");
 
-  sim.seed = static_cast<std::uint32_t>(seed);
-  rteb::Result<rteb::sim::World> world = rteb::sim::MakeWorld(world_spec, sim.seed);
+  rteb::Result<rteb::sim::World> world = rteb::sim::MakeWorld(world_spec, static_cast<std::uint32_t>(seed));
+  sim.seed = static_cast<std::uint32_t>(noise_seed >= 0.0 ? noise_seed : seed);
   if (!world) {
     std::fprintf(stderr, "rteb_sim: %s\n", world.error().c_str());
     return 1;

@@ -269,9 +269,11 @@ void VisitHybridAStar(V& v, O& o) {
   v("steering_change_weight", o.steering_change_weight);
   v("gear_switch_penalty", o.gear_switch_penalty);
   v.Enum("heuristic", o.heuristic,
-         EnumNames<HybridAStarHeuristic>{{HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kAdmissible}});
+         EnumNames<HybridAStarHeuristic>{{HybridAStarHeuristic::kPaper, HybridAStarHeuristic::kAdmissible,
+                                          HybridAStarHeuristic::kObstacleAware}});
   v("heuristic_weight", o.heuristic_weight);
   v("tie_breaking", o.tie_breaking);
+  v("heuristic_cell_m", o.heuristic_cell_m);
   v("xy_bin_m", o.xy_bin_m);
   v("heading_bins", o.heading_bins);
   v("collision_step_m", o.collision_step_m);
@@ -339,6 +341,10 @@ void VisitPlanner(V& v, O& o) {
   v("goal_heading_tolerance_rad", o.goal_heading_tolerance_rad);
   v("recovery_hold_distance_m", o.recovery_hold_distance_m);
   v("recovery_curvature_share", o.recovery_curvature_share);
+  v("recovery_resume_cycles", o.recovery_resume_cycles);
+  v("recovery_resume_start_m", o.recovery_resume_start_m);
+  v("recovery_resume_heading_rad", o.recovery_resume_heading_rad);
+  v("recovery_resume_goal_m", o.recovery_resume_goal_m);
   v("brake_factor", o.brake_factor);
   v("stall_speed_mps", o.stall_speed_mps);
   v("stall_cycles", o.stall_cycles);

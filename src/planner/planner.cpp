@@ -61,6 +61,10 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!positive(goal_position_tolerance_m)) return fail("goal_position_tolerance_m", "must be finite and > 0");
   if (!positive(goal_heading_tolerance_rad)) return fail("goal_heading_tolerance_rad", "must be finite and > 0");
   if (!non_negative(recovery_hold_distance_m)) return fail("recovery_hold_distance_m", "must be finite and >= 0");
+  if (recovery_resume_cycles < 0) return fail("recovery_resume_cycles", "must be >= 0");
+  if (!non_negative(recovery_resume_start_m)) return fail("recovery_resume_start_m", "must be finite and >= 0");
+  if (!non_negative(recovery_resume_heading_rad)) return fail("recovery_resume_heading_rad", "must be finite and >= 0");
+  if (!non_negative(recovery_resume_goal_m)) return fail("recovery_resume_goal_m", "must be finite and >= 0");
   if (!non_negative(stall_speed_mps)) return fail("stall_speed_mps", "must be finite and >= 0");
   if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
   if (!non_negative(brake_factor)) return fail("brake_factor", "must be finite and >= 0");
@@ -105,6 +109,17 @@ struct Planner::Impl {
   Pose2 held_goal;
   // Consecutive cycles with a command slower than stall_speed_mps.
   int stalled_cycles = 0;
+  // The last cycle's recovery search ran out of its budget; consecutive cycles that continued it.
+  bool search_pending = false;
+  int resumed_cycles = 0;
+  // True when the last cycle's recovery search may be continued in this one.
+  bool CanResumeSearch(bool pending, const Pose2& robot, const Pose2& local_goal) const {
+    return pending && resumed_cycles < options.recovery_resume_cycles && hybrid_astar.CanResume() &&
+           Distance(robot, hybrid_astar.search_start()) <= options.recovery_resume_start_m &&
+           std::abs(AngleDiff(robot.theta(), hybrid_astar.search_start().theta())) <=
+               options.recovery_resume_heading_rad &&
+           Distance(local_goal, hybrid_astar.search_goal()) <= options.recovery_resume_goal_m;
+  }
 
   PlanResult Cycle(const RobotState& state, const GlobalPath& path, std::chrono::steady_clock::time_point t0,
                    double map_ms);
@@ -152,6 +167,8 @@ void Planner::Reset() {
   impl_->aligner.Reset();
   impl_->holding = false;
   impl_->stalled_cycles = 0;
+  impl_->resumed_cycles = 0;
+  impl_->search_pending = false;
 }
 
 namespace {
@@ -238,6 +255,8 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   PlanResult r;
   PlanDiagnostics& d = r.diagnostics;
   d.distance_map_ms = map_ms;
+  const bool may_resume = search_pending;  // only the very next cycle may continue a search
+  search_pending = false;
   auto finish = [&](PlanStatus status, std::string message) {
     r.status = status;
     r.message = std::move(message);
@@ -337,7 +356,18 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   // Recovery: hybrid A* -> smoother -> band reinitialised from the smoothed path.
   d.recovery_ran = true;
   const auto t_search = std::chrono::steady_clock::now();
-  HybridAStarResult search = hybrid_astar.Plan(state.pose, local_goal, checker);
+  HybridAStarResult search;
+  if (CanResumeSearch(may_resume, state.pose, local_goal)) {
+    ++resumed_cycles;
+    d.recovery_resumed = true;
+    local_goal = hybrid_astar.search_goal();
+    d.local_goal = local_goal;
+    search = hybrid_astar.Resume(checker);
+  } else {
+    resumed_cycles = 0;
+    search = hybrid_astar.Plan(state.pose, local_goal, checker);
+  }
+  search_pending = search.status == HybridAStarStatus::kBudgetExhausted;
   d.hybrid_astar_ms = MsSince(t_search);
   d.hybrid_astar_status = search.status;
   d.expansions = search.statistics.expansions;
@@ -359,7 +389,11 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
     held_goal = local_goal;
     FollowBand(&r);
     return finish(PlanStatus::kRecovered, "band infeasible (" + why_infeasible + "); recovered through hybrid A* (" +
-                                              std::to_string(search.statistics.expansions) + " expansions)");
+                                              std::to_string(search.statistics.expansions) + " expansions" +
+                                              (d.recovery_resumed ? ", over " + std::to_string(resumed_cycles + 1) +
+                                                                        " cycles"
+                                                                  : std::string()) +
+                                              ")");
   }
   teb.Reset();
   return finish(PlanStatus::kInfeasibleStopped,

@@ -151,6 +151,53 @@ TEST(Planner, RecoveryPassesAWallOpeningThatPlainTebCannot) {
   EXPECT_LT(teb.state.pose.x(), 12.0);
 }
 
+// A recovery search larger than one cycle's budget continues over the following cycles while
+// the robot waits (HybridAStar::Resume), and recovers; starting afresh each cycle never would.
+TEST(Planner, RecoverySearchIsSpreadOverCyclesWhileTheRobotWaits) {
+  const OccupancyGrid map = WallWithSideOpening();
+  RobotState state;
+  state.pose = Pose2(9.0, 10.0, 0.0);  // stopped 3 m in front of the wall
+  RouteFollower route;
+  route.SetRoute({Pose2(26.0, 10.0, 0.0)});
+  const GlobalPath path = route.Update(state.pose);
+
+  PlannerOptions o = Deterministic();
+  o.hybrid_astar.max_expansions = 20;
+  o.recovery_resume_cycles = 1000;
+  Planner planner(o);
+  PlanResult r;
+  int cycles = 0, resumed = 0;
+  for (; cycles < 500; ++cycles) {
+    r = planner.Plan(state, path, map);
+    ASSERT_TRUE(r.diagnostics.recovery_ran) << r.BriefReport();
+    if (r.diagnostics.recovery_resumed) ++resumed;
+    if (r.status != PlanStatus::kInfeasibleStopped) break;
+    EXPECT_EQ(r.diagnostics.hybrid_astar_status, HybridAStarStatus::kBudgetExhausted) << r.BriefReport();
+    EXPECT_TRUE(r.command.stop);
+  }
+  ASSERT_EQ(r.status, PlanStatus::kRecovered) << r.BriefReport();
+  EXPECT_GT(cycles, 2);
+  EXPECT_EQ(resumed, cycles);  // every cycle after the first continued the same search
+  EXPECT_GT(r.diagnostics.expansions, o.hybrid_astar.max_expansions);
+  EXPECT_NE(r.message.find("cycles"), std::string::npos) << r.message;
+
+  // Without resuming, every cycle starts the same search again and runs out of budget.
+  o.recovery_resume_cycles = 0;
+  Planner afresh(o);
+  for (int k = 0; k < cycles + 5; ++k) {
+    r = afresh.Plan(state, path, map);
+    EXPECT_EQ(r.status, PlanStatus::kInfeasibleStopped) << r.BriefReport();
+    EXPECT_FALSE(r.diagnostics.recovery_resumed);
+  }
+  // Nor does a robot that moved: the search is planned anew from its pose.
+  o.recovery_resume_cycles = 1000;
+  Planner moving(o);
+  r = moving.Plan(state, path, map);
+  state.pose = Pose2(9.8, 10.0, 0.0);
+  r = moving.Plan(state, path, map);
+  EXPECT_FALSE(r.diagnostics.recovery_resumed) << r.BriefReport();
+}
+
 PlannerOptions ParkingOptions(bool aligner) {
   PlannerOptions o = Deterministic();
   o.goal_aligner.enabled = aligner;

@@ -54,6 +54,16 @@ struct PlannerOptions {
   /// Hybrid A* plans the recovery with this share of the vehicle's curvature limit (0, 1], so
   /// that the band reinitialised from its path keeps a margin to rho_min after optimisation.
   double recovery_curvature_share = 0.85;
+  /// A recovery search whose budget (hybrid_astar.max_expansions / max_planning_time_s) ran out
+  /// is continued (HybridAStar::Resume) in up to this many following cycles while the robot
+  /// waits: its pose within recovery_resume_start_m and recovery_resume_heading_rad of the
+  /// search's start and the local goal within recovery_resume_goal_m of the search's goal (the
+  /// band then aims at the search's goal). A search too large for one cycle is so spread over
+  /// several short ones. 0 starts every search afresh.
+  int recovery_resume_cycles = 10;
+  double recovery_resume_start_m = 0.1;
+  double recovery_resume_heading_rad = 0.1;
+  double recovery_resume_goal_m = 0.5;
   /// A feasible band whose first segment slows the robot (or turns it round) faster than
   /// brake_factor times the vehicle's acceleration limit cannot be followed: the robot would
   /// overshoot the band's stop. With recovery on, such a band counts as infeasible, so the
@@ -147,6 +157,8 @@ struct PlanDiagnostics {
   SmootherStatus smoother_status = SmootherStatus::kNotRun;
   /// Following a band recovered in an earlier cycle (see recovery_hold_distance_m).
   bool holding_recovery = false;
+  /// The recovery continued the search of an earlier cycle (see recovery_resume_cycles).
+  bool recovery_resumed = false;
   /// The recovery ran because the robot had stalled, not because the band was infeasible.
   bool stalled = false;
   /// The first band was feasible but braked harder than the robot can (see brake_factor).
@@ -164,7 +176,7 @@ struct PlanDiagnostics {
   double total_ms = 0.0;
   /// Levenberg–Marquardt iterations of the cycle's band optimisations.
   int teb_iterations = 0;
-  /// Hybrid A* expansions.
+  /// Hybrid A* expansions (of the whole search when it was resumed).
   int expansions = 0;
   /// The first band's feasibility verdict (the one that decides whether recovery runs).
   FeasibilityReport first_feasibility;
