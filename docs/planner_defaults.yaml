@@ -13,6 +13,7 @@ frame_id: map
 recovery_enabled: true
 local_goal_margin_m: 0.5
 local_goal_max_distance_m: 1e+09
+local_goal_backoff_m: 2
 goal_position_tolerance_m: 0.2
 goal_heading_tolerance_rad: 0.1
 recovery_hold_distance_m: 1

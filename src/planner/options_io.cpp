@@ -337,6 +337,7 @@ void VisitPlanner(V& v, O& o) {
   v("recovery_enabled", o.recovery_enabled);
   v("local_goal_margin_m", o.local_goal_margin_m);
   v("local_goal_max_distance_m", o.local_goal_max_distance_m);
+  v("local_goal_backoff_m", o.local_goal_backoff_m);
   v("goal_position_tolerance_m", o.goal_position_tolerance_m);
   v("goal_heading_tolerance_rad", o.goal_heading_tolerance_rad);
   v("recovery_hold_distance_m", o.recovery_hold_distance_m);

@@ -58,6 +58,7 @@ bool PlannerOptions::IsValid(std::string* why) const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!non_negative(local_goal_margin_m)) return fail("local_goal_margin_m", "must be finite and >= 0");
   if (!positive(local_goal_max_distance_m)) return fail("local_goal_max_distance_m", "must be finite and > 0");
+  if (!non_negative(local_goal_backoff_m)) return fail("local_goal_backoff_m", "must be finite and >= 0");
   if (!positive(goal_position_tolerance_m)) return fail("goal_position_tolerance_m", "must be finite and > 0");
   if (!positive(goal_heading_tolerance_rad)) return fail("goal_heading_tolerance_rad", "must be finite and > 0");
   if (!non_negative(recovery_hold_distance_m)) return fail("recovery_hold_distance_m", "must be finite and >= 0");
@@ -112,6 +113,8 @@ struct Planner::Impl {
   // The last cycle's recovery search ran out of its budget; consecutive cycles that continued it.
   bool search_pending = false;
   int resumed_cycles = 0;
+  // How much closer the local goal is taken after recoveries that could not reach it.
+  double goal_backoff_m = 0.0;
   // True when the last cycle's recovery search may be continued in this one.
   bool CanResumeSearch(bool pending, const Pose2& robot, const Pose2& local_goal) const {
     return pending && resumed_cycles < options.recovery_resume_cycles && hybrid_astar.CanResume() &&
@@ -169,6 +172,7 @@ void Planner::Reset() {
   impl_->stalled_cycles = 0;
   impl_->resumed_cycles = 0;
   impl_->search_pending = false;
+  impl_->goal_backoff_m = 0.0;
 }
 
 namespace {
@@ -310,8 +314,20 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
     holding = false;
   }
   if (!have_goal) {
-    const long index =
-        SelectLocalGoal(path, *grid, options.local_goal_margin_m, options.local_goal_max_distance_m, is_free);
+    double max_length = options.local_goal_max_distance_m;
+    if (goal_backoff_m > 0.0) {
+      const long farthest = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free);
+      double length = 0.0;
+      for (long i = 1; i <= farthest; ++i)
+        length += Distance(path[static_cast<std::size_t>(i - 1)], path[static_cast<std::size_t>(i)]);
+      if (farthest >= 0 && length - goal_backoff_m >= options.local_goal_backoff_m) {
+        max_length = length - goal_backoff_m;
+        d.local_goal_backoff_m = goal_backoff_m;
+      } else {
+        goal_backoff_m = 0.0;  // backed off as far as it goes: start again from the farthest goal
+      }
+    }
+    const long index = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free);
     if (index < 0) {
       d.local_goal_ms = MsSince(t_goal);
       if (!grid->ContainsWorld(path.front().position()))
@@ -373,6 +389,14 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   d.expansions = search.statistics.expansions;
   if (!search.IsSolutionUsable()) {
     teb.Reset();
+    const bool unreachable =
+        search.status == HybridAStarStatus::kNoPath ||
+        (search.status == HybridAStarStatus::kBudgetExhausted && resumed_cycles >= options.recovery_resume_cycles);
+    if (unreachable && options.local_goal_backoff_m > 0.0 && !d.holding_recovery &&
+        decision.phase == GoalAligner::Phase::kInactive) {
+      goal_backoff_m += options.local_goal_backoff_m;
+      search_pending = false;
+    }
     return finish(PlanStatus::kInfeasibleStopped,
                   "band infeasible (" + why_infeasible + "); hybrid A*: " + search.message);
   }
@@ -385,6 +409,7 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
 
   const TebSummary band = Optimize(state, local_goal, &r.recovery_path, &d);
   if (band.IsSolutionUsable()) {
+    goal_backoff_m = 0.0;
     holding = options.recovery_hold_distance_m > 0.0;
     held_goal = local_goal;
     FollowBand(&r);

@@ -181,8 +181,10 @@ TEST(Planner, RecoverySearchIsSpreadOverCyclesWhileTheRobotWaits) {
   EXPECT_GT(r.diagnostics.expansions, o.hybrid_astar.max_expansions);
   EXPECT_NE(r.message.find("cycles"), std::string::npos) << r.message;
 
-  // Without resuming, every cycle starts the same search again and runs out of budget.
+  // Without resuming (and without backing the goal off), every cycle starts the same search
+  // again and runs out of budget.
   o.recovery_resume_cycles = 0;
+  o.local_goal_backoff_m = 0.0;
   Planner afresh(o);
   for (int k = 0; k < cycles + 5; ++k) {
     r = afresh.Plan(state, path, map);
@@ -196,6 +198,44 @@ TEST(Planner, RecoverySearchIsSpreadOverCyclesWhileTheRobotWaits) {
   state.pose = Pose2(9.8, 10.0, 0.0);
   r = moving.Plan(state, path, map);
   EXPECT_FALSE(r.diagnostics.recovery_resumed) << r.BriefReport();
+}
+
+// A hollow box across the straight route: its unseen inside looks free, so the farthest free
+// global-path pose lies in it, but no recovery can reach it. After such a failure the local goal
+// is taken closer (local_goal_backoff_m), short of the box, and the robot drives on.
+TEST(Planner, LocalGoalBacksOffWhenTheRecoveryCannotReachIt) {
+  OccupancyGrid map(200, 100, 0.1);
+  for (int y = 25; y < 75; ++y)
+    for (int x = 130; x < 170; ++x)
+      if (x < 133 || x >= 167 || y < 28 || y >= 72) map.Set(x, y, CellState::kOccupied);
+  RobotState state;
+  state.pose = Pose2(10.5, 5.0, 0.0);  // 2.5 m before the box
+  RouteFollower route;
+  route.SetRoute({Pose2(15.5, 5.0, 0.0)});  // inside the box
+  const GlobalPath path = route.Update(state.pose);
+
+  PlannerOptions o = Deterministic();
+  o.hybrid_astar.max_expansions = 2000;
+  o.recovery_resume_cycles = 0;  // give up on the first search
+  {
+    Planner planner(o);
+    const PlanResult first = planner.Plan(state, path, map);
+    ASSERT_EQ(first.status, PlanStatus::kInfeasibleStopped) << first.BriefReport();
+    EXPECT_GT(first.diagnostics.local_goal.x(), 13.3);  // inside the box
+    EXPECT_EQ(first.diagnostics.local_goal_backoff_m, 0.0);
+    const PlanResult second = planner.Plan(state, path, map);
+    EXPECT_EQ(second.diagnostics.local_goal_backoff_m, o.local_goal_backoff_m) << second.BriefReport();
+    EXPECT_LT(second.diagnostics.local_goal.x(), 13.0);  // short of the box
+    EXPECT_TRUE(second.status == PlanStatus::kOk || second.status == PlanStatus::kRecovered) << second.BriefReport();
+    EXPECT_FALSE(second.command.stop);
+  }
+  o.local_goal_backoff_m = 0.0;
+  Planner stubborn(o);
+  for (int k = 0; k < 3; ++k) {
+    const PlanResult r = stubborn.Plan(state, path, map);
+    EXPECT_EQ(r.status, PlanStatus::kInfeasibleStopped) << r.BriefReport();
+    EXPECT_GT(r.diagnostics.local_goal.x(), 13.3);
+  }
 }
 
 PlannerOptions ParkingOptions(bool aligner) {

@@ -44,6 +44,12 @@ struct PlannerOptions {
   double local_goal_margin_m = 0.5;
   /// The local goal is at most this far along the global path from the robot, metres.
   double local_goal_max_distance_m = 1e9;
+  /// When a recovery cannot reach the local goal — hybrid A* finds no path inside the local
+  /// map, or its budget runs out with no resumption left (recovery_resume_cycles) — the next
+  /// local goals are taken this much closer to the robot along the global path, adding up over
+  /// such failures until a recovery succeeds, metres. An unseen pocket inside a wall looks free
+  /// but cannot be reached; a goal short of it can. 0 turns this off.
+  double local_goal_backoff_m = 2.0;
   /// The final goal counts as reached within these tolerances (paper: 0.2 m, 0.1 rad).
   double goal_position_tolerance_m = 0.2;
   double goal_heading_tolerance_rad = 0.1;
@@ -163,6 +169,9 @@ struct PlanDiagnostics {
   bool stalled = false;
   /// The first band was feasible but braked harder than the robot can (see brake_factor).
   bool braking_too_hard = false;
+  /// How much closer than the farthest usable global-path pose the local goal was taken after
+  /// failed recoveries, metres (see local_goal_backoff_m).
+  double local_goal_backoff_m = 0.0;
   /// The local goal the band was optimised towards, and the goal aligner's phase.
   Pose2 local_goal;
   GoalAligner::Phase aligner_phase = GoalAligner::Phase::kInactive;
