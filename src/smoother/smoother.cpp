@@ -183,15 +183,19 @@ std::vector<double> SegmentCurvatures(const SegmentPoints& sp) {
   return k;
 }
 
+// Adds one segment's cost `c` to the path's `total`; a later segment's first point is the
+// previous segment's last, so its obstacle term is dropped to count it once.
+void AddSegmentCost(const SmootherCost& c, bool later_segment, const Eigen::Vector2d& first_point,
+                    const Field2D& field, const Smoother::Options& o, SmootherCost* total) {
+  total->obstacle += c.obstacle;
+  if (later_segment) total->obstacle -= ObstacleTerm(field, first_point, o);
+  total->curvature += c.curvature;
+  total->path += c.path;
+}
+
 double MinClearance(const std::vector<Eigen::Vector2d>& points, const Field2D& clearance) {
   double m = std::numeric_limits<double>::infinity();
   for (const auto& p : points) m = std::min(m, clearance(p.x(), p.y()));
-  return m;
-}
-
-double MinClearance(const Path& path, const Field2D& clearance) {
-  double m = std::numeric_limits<double>::infinity();
-  for (const auto& pp : path.poses) m = std::min(m, clearance(pp.pose.x(), pp.pose.y()));
   return m;
 }
 
@@ -258,24 +262,28 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   SolveResult result;
   const std::size_t n = start.points.size();
   double* v = x->data();
-  ceres::Problem problem;
+  const bool squared = o.obstacle_term == SmootherObstacleTerm::kSquaredField;
+  const double margin = kCurvatureHingeMargin * kappa_max;
+  // Every interior point's term has the same parameters, so one cost function serves all their
+  // residual blocks; it and the two end terms live on the stack, outliving the problem (declared
+  // after them), instead of one heap object per block that the problem would own and delete.
+  si::PointCost point_cost(field, o.obstacle_weight, squared, o.obstacle_epsilon, curvature_weight, kappa_max,
+                           o.path_weight, margin);
+  si::EndHeadingCost start_heading_cost(start.points.front(), MotionHeading(start.start_pose, start.direction), true,
+                                        curvature_weight, kappa_max, margin);
+  si::EndHeadingCost end_heading_cost(start.points.back(), MotionHeading(start.end_pose, start.direction), false,
+                                      curvature_weight, kappa_max, margin);
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
   for (std::size_t i = 0; i < n; ++i) problem.AddParameterBlock(v + 2 * i, 2);
   problem.SetParameterBlockConstant(v);
   problem.SetParameterBlockConstant(v + 2 * (n - 1));
-  const bool squared = o.obstacle_term == SmootherObstacleTerm::kSquaredField;
-  const double margin = kCurvatureHingeMargin * kappa_max;
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    problem.AddResidualBlock(new si::PointCost(field, o.obstacle_weight, squared, o.obstacle_epsilon, curvature_weight,
-                                               kappa_max, o.path_weight, margin),
-                             nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
-  }
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    problem.AddResidualBlock(&point_cost, nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
   if (curvature_weight > 0.0) {
-    problem.AddResidualBlock(new si::EndHeadingCost(start.points.front(), MotionHeading(start.start_pose, start.direction),
-                                                    true, curvature_weight, kappa_max, margin),
-                             nullptr, v + 2);
-    problem.AddResidualBlock(new si::EndHeadingCost(start.points.back(), MotionHeading(start.end_pose, start.direction),
-                                                    false, curvature_weight, kappa_max, margin),
-                             nullptr, v + 2 * (n - 2));
+    problem.AddResidualBlock(&start_heading_cost, nullptr, v + 2);
+    problem.AddResidualBlock(&end_heading_cost, nullptr, v + 2 * (n - 2));
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -392,16 +400,9 @@ SmootherCost Smoother::Cost(const Path& path, const Field2D& voronoi_field) cons
   SmootherCost total;
   const std::vector<Segment> segments = SplitAtCusps(path);
   for (std::size_t s = 0; s < segments.size(); ++s) {
-    SegmentPoints sp = ExtractSegment(path, segments[s]);
-    // Count each shared end point's obstacle term once: drop it from the later segment.
-    const SmootherCost c = SegmentCost(sp, voronoi_field, options_, max_curvature_);
-    total.obstacle += c.obstacle;
-    if (s > 0) {
-      const Eigen::Vector2d& q = sp.points.front();
-      total.obstacle -= ObstacleTerm(voronoi_field, q, options_);
-    }
-    total.curvature += c.curvature;
-    total.path += c.path;
+    const SegmentPoints sp = ExtractSegment(path, segments[s]);
+    AddSegmentCost(SegmentCost(sp, voronoi_field, options_, max_curvature_), s > 0, sp.points.front(), voronoi_field,
+                   options_, &total);
   }
   if (path.size() == 1) {
     const Pose2& p = path.poses.front().pose;
@@ -434,9 +435,26 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
   const double step_m = options_.collision_check_step_m > 0.0 ? options_.collision_check_step_m : grid.resolution();
 
   sum.num_points_in = static_cast<int>(path.size());
-  sum.min_clearance_in_m = MinClearance(path, clearance);
+  // Each segment's points, J and minimum clearance, computed once: they give the input's J and
+  // clearance here, and the solver's start and the clearance guard's floor below.
+  const std::vector<Segment> segments = SplitAtCusps(path);
+  std::vector<SegmentPoints> originals;
+  std::vector<SmootherCost> original_costs;
+  std::vector<double> original_clearances;
+  originals.reserve(segments.size());
+  original_costs.reserve(segments.size());
+  original_clearances.reserve(segments.size());
+  SmootherCost input_cost;
+  sum.min_clearance_in_m = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    originals.push_back(ExtractSegment(path, segments[s]));
+    original_costs.push_back(SegmentCost(originals.back(), voronoi_field, options_, max_curvature_));
+    original_clearances.push_back(MinClearance(originals.back().points, clearance));
+    AddSegmentCost(original_costs.back(), s > 0, originals.back().points.front(), voronoi_field, options_, &input_cost);
+    sum.min_clearance_in_m = std::min(sum.min_clearance_in_m, original_clearances.back());
+  }
   sum.max_curvature_in = MaxInteriorCurvature(path);
-  sum.initial_cost = sum.final_cost = Cost(path, voronoi_field);
+  sum.initial_cost = sum.final_cost = input_cost;
   sum.min_clearance_out_m = sum.min_clearance_in_m;
   sum.max_curvature_out = sum.max_curvature_in;
   if (!std::isfinite(sum.min_clearance_in_m) || !std::isfinite(sum.initial_cost.total()))
@@ -450,36 +468,46 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
     return finish(status, message, path);
   };
 
-  const std::vector<Segment> segments = SplitAtCusps(path);
   sum.num_segments = static_cast<int>(segments.size());
 
   std::vector<PathPose> out;
   out.push_back(path.poses.front());
   SmootherCost initial;
+  // J and minimum clearance of the returned path, accumulated segment by segment from the
+  // points each segment returns (the same sums Cost and MinClearance compute on the result).
+  SmootherCost returned_cost;
+  double returned_clearance = std::numeric_limits<double>::infinity();
   bool any_moved = false;
   bool solver_failed = false;
   std::string solver_message;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const Segment& seg = segments[s];
-    const SegmentPoints original = ExtractSegment(path, seg);
-    SegmentPoints start = options_.resample_spacing_m > 0.0 ? ResampleSegment(path, seg, options_.resample_spacing_m)
-                                                            : original;
-    const SmootherCost start_cost = SegmentCost(start, voronoi_field, options_, max_curvature_);
-    initial.obstacle += start_cost.obstacle;
-    initial.curvature += start_cost.curvature;
-    initial.path += start_cost.path;
-    if (s > 0) {
-      const Eigen::Vector2d& q = start.points.front();
-      initial.obstacle -= ObstacleTerm(voronoi_field, q, options_);
-    }
+    const SegmentPoints& original = originals[s];
+    const bool resampled = options_.resample_spacing_m > 0.0;
+    const SegmentPoints start = resampled ? ResampleSegment(path, seg, options_.resample_spacing_m) : original;
+    const SmootherCost start_cost =
+        resampled ? SegmentCost(start, voronoi_field, options_, max_curvature_) : original_costs[s];
+    AddSegmentCost(start_cost, s > 0, start.points.front(), voronoi_field, options_, &initial);
 
     const std::size_t n = start.points.size();
     std::vector<PathPose> chosen;  // the segment's poses without its first pose
     auto take = [&chosen](const std::vector<PathPose>& poses) { chosen.assign(poses.begin() + 1, poses.end()); };
-    const double remaining_s = options_.max_solver_time_s - sum.solver_time_s;
-    if (n < 3 || remaining_s <= 0.0) {
+    // The segment returns its input poses, or the points `points` with cost `cost` and minimum
+    // clearance `min_clearance`.
+    auto take_input = [&]() {
       take(std::vector<PathPose>(path.poses.begin() + static_cast<std::ptrdiff_t>(seg.first),
                                  path.poses.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+      AddSegmentCost(original_costs[s], s > 0, original.points.front(), voronoi_field, options_, &returned_cost);
+      returned_clearance = std::min(returned_clearance, original_clearances[s]);
+    };
+    auto take_points = [&](const SegmentPoints& points, const SmootherCost& cost, double min_clearance) {
+      take(SegmentPoses(points));
+      AddSegmentCost(cost, s > 0, points.points.front(), voronoi_field, options_, &returned_cost);
+      returned_clearance = std::min(returned_clearance, min_clearance);
+    };
+    const double remaining_s = options_.max_solver_time_s - sum.solver_time_s;
+    if (n < 3 || remaining_s <= 0.0) {
+      take_input();
       out.insert(out.end(), chosen.begin(), chosen.end());
       continue;
     }
@@ -515,7 +543,7 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
     if (solver_failed) break;
 
     // The guard: scale the move back until clearance, curvature and cost are no worse.
-    const double clearance_floor = MinClearance(original.points, clearance) - options_.clearance_slack_m;
+    const double clearance_floor = original_clearances[s] - options_.clearance_slack_m;
     const std::vector<double> kappa_start = SegmentCurvatures(start);
     const double start_total = start_cost.total();
     bool accepted = false;
@@ -524,15 +552,17 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
       SegmentPoints cand = start;
       for (std::size_t i = 1; i + 1 < n; ++i)
         cand.points[i] = start.points[i] + alpha * (Eigen::Vector2d(x[2 * i], x[2 * i + 1]) - start.points[i]);
-      if (MinClearance(cand.points, clearance) < clearance_floor) continue;
+      const double cand_clearance = MinClearance(cand.points, clearance);
+      if (cand_clearance < clearance_floor) continue;
       const std::vector<double> kappa = SegmentCurvatures(cand);
       bool curvature_ok = true;
       for (std::size_t i = 0; i < n && curvature_ok; ++i) {
         curvature_ok = !(kappa_start[i] <= max_curvature_ && kappa[i] > kappa_limit);
       }
       if (!curvature_ok) continue;
-      if (SegmentCost(cand, voronoi_field, options_, max_curvature_).total() > start_total) continue;
-      take(SegmentPoses(cand));
+      const SmootherCost cand_cost = SegmentCost(cand, voronoi_field, options_, max_curvature_);
+      if (cand_cost.total() > start_total) continue;
+      take_points(cand, cand_cost, cand_clearance);
       accepted = true;
       if (attempt > 0) ++sum.num_guarded_segments;
     }
@@ -540,11 +570,11 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
       ++sum.num_guarded_segments;
       // No move passed: keep the resampled points unmoved if they pass the clearance floor
       // (the curvature and cost are the start's own), otherwise the input's own poses.
-      if (options_.resample_spacing_m > 0.0 && MinClearance(start.points, clearance) >= clearance_floor) {
-        take(SegmentPoses(start));
+      const double start_clearance = resampled ? MinClearance(start.points, clearance) : original_clearances[s];
+      if (resampled && start_clearance >= clearance_floor) {
+        take_points(start, start_cost, start_clearance);
       } else {
-        take(std::vector<PathPose>(path.poses.begin() + static_cast<std::ptrdiff_t>(seg.first),
-                                   path.poses.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+        take_input();
       }
     } else {
       ++sum.num_smoothed_segments;
@@ -568,8 +598,8 @@ Path Smoother::Smooth(const Path& path, const Field2D& voronoi_field, const Fiel
     return return_input(SmootherStatus::kSmoothedPathCollides,
                         "the smoothed path collides with the grid (exact footprint check); returning the input");
   }
-  sum.final_cost = Cost(result, voronoi_field);
-  sum.min_clearance_out_m = MinClearance(result, clearance);
+  sum.final_cost = returned_cost;
+  sum.min_clearance_out_m = returned_clearance;
   sum.max_curvature_out = MaxInteriorCurvature(result);
   return finish(SmootherStatus::kSmoothed, "ok", std::move(result));
 }
