@@ -58,9 +58,12 @@ TebOptions OptionsFor(int poses, TebLinearSolver solver = TebOptions().linear_so
 }
 
 struct Totals {
-  double iterations = 0, feasible = 0, poses = 0, build_ms = 0, solve_ms = 0, check_ms = 0;
+  double iterations = 0, jacobians = 0, costs = 0, feasible = 0, poses = 0, build_ms = 0, solve_ms = 0,
+         check_ms = 0;
   void Add(const TebSummary& s) {
     iterations += s.inner_iterations;
+    jacobians += s.jacobian_evaluations;
+    costs += s.cost_evaluations;
     feasible += s.status == TebStatus::kFeasible;
     poses += s.poses;
     build_ms += s.build_time_ms;
@@ -70,6 +73,8 @@ struct Totals {
   void Report(benchmark::State& state) const {
     const double n = static_cast<double>(state.iterations());
     state.counters["lm_iterations"] = iterations / n;
+    state.counters["jacobian_evals"] = jacobians / n;
+    state.counters["cost_evals"] = costs / n;
     state.counters["feasible"] = feasible / n;
     state.counters["poses"] = poses / n;
     state.counters["build_ms"] = build_ms / n;

@@ -64,7 +64,8 @@ std::string TebSummary::BriefReport() const {
   std::ostringstream os;
   os << "TEB " << ToString(status) << ": " << (message.empty() ? "ok" : message) << "; "
      << (warm_started ? "warm" : "cold") << " start, " << poses << " poses, " << outer_iterations << " outer / "
-     << inner_iterations << " LM iterations, cost " << initial_cost << " -> " << final_cost << ", " << total_time_ms
+     << inner_iterations << " LM iterations (" << jacobian_evaluations << " Jacobian, " << cost_evaluations
+     << " cost evaluations), cost " << initial_cost << " -> " << final_cost << ", " << total_time_ms
      << " ms (init " << init_time_ms << ", resize " << resize_time_ms << ", build " << build_time_ms << ", solve "
      << solve_time_ms << ", check " << feasibility_time_ms << "), feasibility " << ToString(feasibility.status);
   if (!feasibility.feasible() && feasibility.status != FeasibilityStatus::kNotChecked)
@@ -401,6 +402,8 @@ TebSummary TebOptimizer::Optimize(const TebRequest& request) {
     ++summary.outer_iterations;
     // Ceres lists the initial evaluation as iteration 0.
     summary.inner_iterations += std::max(0, static_cast<int>(cs.iterations.size()) - 1);
+    summary.jacobian_evaluations += std::max(0, cs.num_jacobian_evaluations);
+    summary.cost_evaluations += std::max(0, cs.num_residual_evaluations);
     if (!cs.iterations.empty()) im.trust_region_radius = cs.iterations.back().trust_region_radius;
     if (outer == 0) summary.initial_cost = cs.initial_cost;
     summary.final_cost = cs.final_cost;

@@ -86,6 +86,11 @@ struct TebSummary {
   int inner_iterations = 0;
   /// Times the Ceres problem was (re)built; 0 when the previous structure was reused throughout.
   int problem_builds = 0;
+  /// Evaluations of the whole band over all outer iterations: with residuals and Jacobian
+  /// (every accepted point and every line-search trial, which needs a gradient), and cost only
+  /// (every candidate point of an LM step). They dominate the solve time.
+  int jacobian_evaluations = 0;
+  int cost_evaluations = 0;
   /// Cost before the first and after the last inner solve (Ceres' 1/2 sum r^2; the last solve
   /// uses the adapted obstacle weight).
   double initial_cost = 0.0;
