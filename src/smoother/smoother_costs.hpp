@@ -6,11 +6,7 @@
 // constant, see ObstacleCost). Every parameter block is one point (x, y) in metres.
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <limits>
 
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
@@ -90,14 +86,8 @@ class ObstacleCost final : public ceres::SizedCostFunction<1, 2> {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* p = parameters[0];
     const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
-    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    Eigen::Vector2d g;
     const double raw = field_.Evaluate(p[0], p[1], want_jacobian ? &g : nullptr);
-    return FromField(raw, g, residuals, want_jacobian ? jacobians[0] : nullptr);
-  }
-
-  // The residual, and its 1 x 2 Jacobian when `jacobian` is not null, from the field's value
-  // `raw` and gradient `g` at the point.
-  bool FromField(double raw, Eigen::Vector2d g, double* residual, double* jacobian) const {
     if (!std::isfinite(raw)) return false;
     // F_v is >= 0 by contract; a negative value (a field's rounding) is clamped, with no slope.
     const bool clamped = raw < 0.0;
@@ -105,23 +95,21 @@ class ObstacleCost final : public ceres::SizedCostFunction<1, 2> {
     if (clamped) g.setZero();
     if (squared_) {
       const double scale = std::sqrt(2.0 * weight_);
-      residual[0] = scale * f;
-      if (jacobian != nullptr) {
-        jacobian[0] = scale * g.x();
-        jacobian[1] = scale * g.y();
+      residuals[0] = scale * f;
+      if (want_jacobian) {
+        jacobians[0][0] = scale * g.x();
+        jacobians[0][1] = scale * g.y();
       }
       return true;
     }
     const double r = std::sqrt(2.0 * weight_ * (f + epsilon_));
-    residual[0] = r;
-    if (jacobian != nullptr) {
-      jacobian[0] = r > 0.0 ? weight_ * g.x() / r : 0.0;
-      jacobian[1] = r > 0.0 ? weight_ * g.y() / r : 0.0;
+    residuals[0] = r;
+    if (want_jacobian) {
+      jacobians[0][0] = r > 0.0 ? weight_ * g.x() / r : 0.0;
+      jacobians[0][1] = r > 0.0 ? weight_ * g.y() / r : 0.0;
     }
     return true;
   }
-
-  const Field2D& field() const { return field_; }
 
  private:
   const Field2D& field_;
@@ -258,38 +246,25 @@ class PathCost final : public ceres::SizedCostFunction<2, 2, 2, 2> {
 // All the terms at one interior point p1 in one residual block (fewer blocks make each Ceres
 // iteration cheaper): residuals [obstacle at p1, curvature at p1, second difference x, y] over
 // the blocks (p0, p1, p2), each computed by the functors above.
-//
-// The parameters are the same for every interior point, so one PointCost may serve all the
-// residual blocks of a problem. It remembers the field's value and gradient at the last points
-// it evaluated (a small table keyed by the exact coordinates): after an accepted step, Ceres
-// evaluates the residuals at the candidate and then residuals and Jacobians again at the very
-// same point, and the second field lookup is then a table hit. The field is a pure function of
-// the point, so a hit returns exactly what the lookup would. Because of this table, Evaluate
-// must not run concurrently on one object (the smoother's solves use one thread, each with its
-// own PointCost).
 class PointCost final : public ceres::SizedCostFunction<4, 2, 2, 2> {
  public:
   PointCost(const Field2D& field, double obstacle_weight, bool squared_obstacle, double obstacle_epsilon,
             double curvature_weight, double max_curvature, double path_weight, double curvature_margin = 0.0)
       : obstacle_(field, obstacle_weight, squared_obstacle, obstacle_epsilon),
         curvature_(curvature_weight, max_curvature, curvature_margin),
-        path_(path_weight) {
-    for (FieldSample& e : samples_) e.x = std::numeric_limits<double>::quiet_NaN();  // matches no point
-  }
+        path_(path_weight) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    double raw = 0.0;
-    Eigen::Vector2d g;
-    FieldAt(parameters[1], &raw, &g);
     if (jacobians == nullptr) {
-      return obstacle_.FromField(raw, g, residuals, nullptr) &&
+      return obstacle_.Evaluate(parameters + 1, residuals, nullptr) &&
              curvature_.Evaluate(parameters, residuals + 1, nullptr) &&
              path_.Evaluate(parameters, residuals + 2, nullptr);
     }
     double jo[2], jc[3][2], jp[3][4];
+    double* jo_ptr[1] = {jo};
     double* jc_ptr[3] = {jc[0], jc[1], jc[2]};
     double* jp_ptr[3] = {jp[0], jp[1], jp[2]};
-    if (!obstacle_.FromField(raw, g, residuals, jo) || !curvature_.Evaluate(parameters, residuals + 1, jc_ptr) ||
+    if (!obstacle_.Evaluate(parameters + 1, residuals, jo_ptr) || !curvature_.Evaluate(parameters, residuals + 1, jc_ptr) ||
         !path_.Evaluate(parameters, residuals + 2, jp_ptr))
       return false;
     for (int k = 0; k < 3; ++k) {
@@ -305,32 +280,9 @@ class PointCost final : public ceres::SizedCostFunction<4, 2, 2, 2> {
   }
 
  private:
-  struct FieldSample {
-    double x, y, value, gx, gy;
-  };
-  static constexpr int kTableBits = 8;
-
-  // The field's value and gradient at p, from the table when p is the point stored in its slot.
-  void FieldAt(const double* p, double* value, Eigen::Vector2d* gradient) const {
-    std::uint64_t bx, by;
-    std::memcpy(&bx, &p[0], sizeof bx);
-    std::memcpy(&by, &p[1], sizeof by);
-    const std::uint64_t h = (bx ^ (by * 0x9E3779B97F4A7C15ULL)) * 0xBF58476D1CE4E5B9ULL;
-    FieldSample& e = samples_[h >> (64 - kTableBits)];
-    if (e.x == p[0] && e.y == p[1]) {
-      *value = e.value;
-      *gradient = Eigen::Vector2d(e.gx, e.gy);
-      return;
-    }
-    *gradient = Eigen::Vector2d::Zero();
-    *value = obstacle_.field().Evaluate(p[0], p[1], gradient);
-    e = {p[0], p[1], *value, gradient->x(), gradient->y()};
-  }
-
   ObstacleCost obstacle_;
   CurvatureCost curvature_;
   PathCost path_;
-  mutable std::array<FieldSample, std::size_t{1} << kTableBits> samples_;
 };
 
 }  // namespace smoother_internal

@@ -2,7 +2,6 @@
 // 0.5 * sum r^2 against Smoother::Cost.
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -179,41 +178,6 @@ TEST(SmootherCosts, PointCostJacobianMatchesNumericAndStacksTheTerms) {
       EXPECT_EQ(r[2], rp[0]);
       EXPECT_EQ(r[3], rp[1]);
     }
-  }
-}
-
-// PointCost remembers the field at the points it evaluated; whatever the order of the calls
-// (repeats, more points than its table has slots, with and without Jacobians), every result must
-// equal, bit for bit, that of a PointCost evaluating the point for the first time.
-TEST(SmootherCosts, PointCostFieldTableGivesExactlyTheFieldsValues) {
-  CorridorWorld world;
-  std::mt19937 rng(23);
-  std::uniform_real_distribution<double> ux(1.0, 19.0), uy(1.05, 4.95), u(-0.2, 0.2);
-  std::vector<std::array<double, 6>> points(700);
-  for (auto& p : points) {
-    p[2] = ux(rng);
-    p[3] = uy(rng);
-    p[0] = p[2] - 0.3 + u(rng);
-    p[1] = p[3] + u(rng);
-    p[4] = p[2] + 0.3 + u(rng);
-    p[5] = p[3] + u(rng);
-  }
-  const si::PointCost shared(world.voronoi, 0.5, true, 1e-3, 0.3, 0.6, 0.2, 0.012);
-  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
-  for (int k = 0; k < 4000; ++k) {
-    std::array<double, 6>& p = points[pick(rng)];
-    const double* params[] = {&p[0], &p[2], &p[4]};
-    const bool with_jacobians = k % 3 != 0;
-    double r[4], jac[3][8], ref_r[4], ref_jac[3][8];
-    double* jac_ptr[] = {jac[0], jac[1], jac[2]};
-    double* ref_jac_ptr[] = {ref_jac[0], ref_jac[1], ref_jac[2]};
-    ASSERT_TRUE(shared.Evaluate(params, r, with_jacobians ? jac_ptr : nullptr));
-    const si::PointCost fresh(world.voronoi, 0.5, true, 1e-3, 0.3, 0.6, 0.2, 0.012);
-    ASSERT_TRUE(fresh.Evaluate(params, ref_r, with_jacobians ? ref_jac_ptr : nullptr));
-    for (int i = 0; i < 4; ++i) ASSERT_EQ(r[i], ref_r[i]) << k;
-    if (!with_jacobians) continue;
-    for (int b = 0; b < 3; ++b)
-      for (int i = 0; i < 8; ++i) ASSERT_EQ(jac[b][i], ref_jac[b][i]) << k;
   }
 }
 
