@@ -74,6 +74,7 @@ teb:
   feasibility:
     check_poses: 5
     lookahead_m: 3
+    collision_lookahead_m: 10
     interpolation_step_m: 0.05
     interpolation_step_rad: 0.05
     velocity_tolerance: 0.1

@@ -102,12 +102,7 @@ int main(int argc, char** argv) {
     }
     options = loaded.value();
   }
-  // "teb" is the paper's baseline: the same planner without RTEB's two additions, the recovery
-  // and the goal aligner.
-  if (planner_name == "teb") {
-    options.recovery_enabled = false;
-    options.goal_aligner.enabled = false;
-  }
+  if (planner_name == "teb") options = rteb::sim::TebBaselineOptions(options);
   if (print_options) {
     std::printf("%s", rteb::PlannerOptionsToYaml(options).c_str());
     return 0;

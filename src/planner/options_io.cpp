@@ -202,6 +202,7 @@ template <typename V, typename O>
 void VisitFeasibility(V& v, O& o) {
   v("check_poses", o.check_poses);
   v("lookahead_m", o.lookahead_m);
+  v("collision_lookahead_m", o.collision_lookahead_m);
   v("interpolation_step_m", o.interpolation_step_m);
   v("interpolation_step_rad", o.interpolation_step_rad);
   v("velocity_tolerance", o.velocity_tolerance);

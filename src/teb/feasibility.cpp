@@ -21,6 +21,26 @@ FeasibilityReport Fail(FeasibilityStatus status, int segment, const std::string&
   return r;
 }
 
+// Empty when the footprint is free at poses interpolated along segment i (from a to b, turning
+// by dtheta); otherwise where it collides.
+std::string SegmentCollision(const TimedElasticBand& band, const OccupancyGrid& grid, const TebOptions& o, int i,
+                             const Pose2& a, const Pose2& b, double dtheta, FeasibilityReport* report) {
+  const FeasibilityOptions& f = o.feasibility;
+  const double len = band.SegmentLength(i);
+  const int steps = std::max({1, static_cast<int>(std::ceil(len / f.interpolation_step_m)),
+                              static_cast<int>(std::ceil(std::abs(dtheta) / f.interpolation_step_rad))});
+  for (int k = 0; k < steps; ++k) {
+    const Pose2 p = InterpolatePose(a, b, static_cast<double>(k) / steps);
+    ++report->collision_checks;
+    if (FootprintCollides(grid, o.footprint, p, f.collision_policy)) {
+      std::ostringstream os;
+      os << "segment " << i << " collides at " << p;
+      return os.str();
+    }
+  }
+  return std::string();
+}
+
 }  // namespace
 
 FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const OccupancyGrid& grid, const TebOptions& o) {
@@ -51,21 +71,36 @@ FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const Occupancy
       ++last;
     }
   }
-  report.checked_poses = last + 1;
+  // Beyond it, up to collision_lookahead_m, poses 0..last_collision are collision-checked only.
+  int last_collision = last;
+  if (f.collision_lookahead_m > 0.0) {
+    double length = 0.0;
+    for (int i = 0; i < last_collision; ++i) length += band.SegmentLength(i);
+    while (last_collision < band.PoseCount() - 1 && length < f.collision_lookahead_m) {
+      length += band.SegmentLength(last_collision);
+      ++last_collision;
+    }
+  }
+  report.checked_poses = last_collision + 1;
 
   const AckermannModel& m = o.model;
   const double v_hi = m.max_speed_mps * (1.0 + f.velocity_tolerance) + kSpeedSlackMps;
   const double v_lo = -m.max_reverse_speed_mps * (1.0 + f.velocity_tolerance) - kSpeedSlackMps;
   const double rho_lo = m.MinTurningRadius() * (1.0 - f.turning_radius_tolerance);
-  for (int i = 0; i < last; ++i) {
+  for (int i = 0; i < last_collision; ++i) {
+    const Pose2 a = band.pose(i), b = band.pose(i + 1);
+    const double dtheta = AngleDiff(b.theta(), a.theta());
+    if (i >= last) {
+      const std::string why = SegmentCollision(band, grid, o, i, a, b, dtheta, &report);
+      if (!why.empty()) return Fail(FeasibilityStatus::kCollision, i, why, report);
+      continue;
+    }
     const double v = band.SegmentSpeed(i);
     if (v > v_hi || v < v_lo) {
       std::ostringstream os;
       os << "segment " << i << " speed " << v << " m/s outside [" << v_lo << ", " << v_hi << "]";
       return Fail(FeasibilityStatus::kVelocityLimit, i, os.str(), report);
     }
-    const Pose2 a = band.pose(i), b = band.pose(i + 1);
-    const double dtheta = AngleDiff(b.theta(), a.theta());
     if (f.check_turning_radius && std::abs(dtheta) > 1e-6) {
       const double rho = band.SegmentTurningRadius(i);
       if (rho < rho_lo) {
@@ -74,24 +109,14 @@ FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const Occupancy
         return Fail(FeasibilityStatus::kTurningRadius, i, os.str(), report);
       }
     }
-    const double len = band.SegmentLength(i);
-    const int steps = std::max({1, static_cast<int>(std::ceil(len / f.interpolation_step_m)),
-                                static_cast<int>(std::ceil(std::abs(dtheta) / f.interpolation_step_rad))});
-    for (int k = 0; k < steps; ++k) {
-      const Pose2 p = InterpolatePose(a, b, static_cast<double>(k) / steps);
-      ++report.collision_checks;
-      if (FootprintCollides(grid, o.footprint, p, f.collision_policy)) {
-        std::ostringstream os;
-        os << "segment " << i << " collides at " << p;
-        return Fail(FeasibilityStatus::kCollision, i, os.str(), report);
-      }
-    }
+    const std::string why = SegmentCollision(band, grid, o, i, a, b, dtheta, &report);
+    if (!why.empty()) return Fail(FeasibilityStatus::kCollision, i, why, report);
   }
   ++report.collision_checks;
-  if (FootprintCollides(grid, o.footprint, band.pose(last), f.collision_policy)) {
+  if (FootprintCollides(grid, o.footprint, band.pose(last_collision), f.collision_policy)) {
     std::ostringstream os;
-    os << "pose " << last << " collides at " << band.pose(last);
-    return Fail(FeasibilityStatus::kCollision, std::max(last - 1, 0), os.str(), report);
+    os << "pose " << last_collision << " collides at " << band.pose(last_collision);
+    return Fail(FeasibilityStatus::kCollision, std::max(last_collision - 1, 0), os.str(), report);
   }
   report.status = FeasibilityStatus::kFeasible;
   report.why.clear();

@@ -163,6 +163,31 @@ TEST(Feasibility, LookaheadExtendsTheCheck) {
   EXPECT_EQ(CheckFeasibility(band, grid, o).status, FeasibilityStatus::kCollision);
 }
 
+TEST(Feasibility, CollisionLookaheadChecksOnlyTheFootprintFurtherOn) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(10, 0, 0), o);
+  OccupancyGrid grid = Grid();
+  for (int y = 0; y < grid.height(); ++y) grid.Set(grid.WorldToCell({7.0, 0.0}).x, y, CellState::kOccupied);
+  o.feasibility.lookahead_m = 3.0;
+  EXPECT_TRUE(CheckFeasibility(band, grid, o).feasible());
+  o.feasibility.collision_lookahead_m = 8.0;  // the wall at 7 m is now seen
+  const FeasibilityReport r = CheckFeasibility(band, grid, o);
+  EXPECT_EQ(r.status, FeasibilityStatus::kCollision) << r.why;
+  // A segment beyond 3 m that is far too fast does not fail: limits are checked over 3 m only.
+  grid = Grid();
+  TimedElasticBand fast = band;
+  const int far = fast.SegmentCount() - 2;
+  fast.set_dt(far, fast.dt(far) / 3.0);
+  EXPECT_TRUE(CheckFeasibility(fast, grid, o).feasible());
+  o.feasibility.lookahead_m = 9.9;
+  EXPECT_EQ(CheckFeasibility(fast, grid, o).status, FeasibilityStatus::kVelocityLimit);
+  o.feasibility.collision_lookahead_m = -1.0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("collision_lookahead_m"), std::string::npos) << why;
+}
+
 TEST(Feasibility, LimitsAndNonFinite) {
   TebOptions o;
   TimedElasticBand band;

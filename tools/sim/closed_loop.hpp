@@ -100,6 +100,17 @@ struct RunRecord {
 /// seed (planning times aside).
 RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_options, const SimOptions& sim);
 
+/// The paper's baseline "TEB" from RTEB's options: the same planner without RTEB's additions —
+/// the recovery, the goal aligner and the band's extended collision look-ahead (plain TEB
+/// checks only the first poses / lookahead_m; stopping it for an obstacle 10 m on would handicap
+/// it, as nothing re-plans it).
+inline PlannerOptions TebBaselineOptions(PlannerOptions o) {
+  o.recovery_enabled = false;
+  o.goal_aligner.enabled = false;
+  o.teb.feasibility.collision_lookahead_m = 0.0;
+  return o;
+}
+
 /// An SVG picture of a run: the ground truth (light), the revealed obstacles (dark), the
 /// route, the driven path coloured by speed (reverse dashed), bands, where the recovery ran,
 /// start and goal.

@@ -406,11 +406,7 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
   }
   for (const std::string& p : plan.planners) {
     PlannerOptions o = base;
-    // "teb" is the paper's baseline: the same planner without RTEB's recovery and goal aligner.
-    if (p == "teb") {
-      o.recovery_enabled = false;
-      o.goal_aligner.enabled = false;
-    }
+    if (p == "teb") o = TebBaselineOptions(o);
     std::string why;
     if (!o.IsValid(&why)) return R::Error("planner options: " + why);
     plan.options.push_back(o);

@@ -84,8 +84,10 @@ struct PlannerOptions {
   /// Distance map and Voronoi field. The planner's default treats unknown cells as free (an
   /// unknown environment is explored optimistically; what the sensor sees is an obstacle).
   DistanceMapOptions distance_map = DefaultDistanceMapOptions();
-  /// The timed elastic band.
-  TebOptions teb;
+  /// The timed elastic band. The planner's default extends the band's collision check to 10 m
+  /// (feasibility.collision_lookahead_m), so that a band heading for a known obstacle beyond
+  /// the 3 m look-ahead starts the recovery while there is room to plan round it.
+  TebOptions teb = DefaultTebOptions();
   /// Hybrid A* recovery (paper section "Hybrid A*"); its budget bounds the recovery's time.
   HybridAStar::Options hybrid_astar = DefaultHybridAStarOptions();
   /// Covering-circle collision checking for hybrid A*.
@@ -101,6 +103,11 @@ struct PlannerOptions {
   static DistanceMapOptions DefaultDistanceMapOptions() {
     DistanceMapOptions o;
     o.unknown_cells = UnknownCellPolicy::kFree;
+    return o;
+  }
+  static TebOptions DefaultTebOptions() {
+    TebOptions o;
+    o.feasibility.collision_lookahead_m = 10.0;
     return o;
   }
   static HybridAStar::Options DefaultHybridAStarOptions() {

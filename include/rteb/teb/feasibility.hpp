@@ -59,7 +59,8 @@ struct FeasibilityReport {
 /// `velocity_tolerance`, its turning radius (SegmentTurningRadius) must be at least
 /// rho_min (1 - turning_radius_tolerance), and the exact footprint (rteb::FootprintCollides)
 /// must be free at poses interpolated along it no more than interpolation_step_m /
-/// interpolation_step_rad apart. The first failure along the band is reported.
+/// interpolation_step_rad apart; beyond that part, up to `collision_lookahead_m` of band length,
+/// only the footprint is checked. The first failure along the band is reported.
 /// The band and grid are in the same (map) frame. Thread-safe (pure function).
 RTEB_TEB_EXPORT FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const OccupancyGrid& grid,
                                                    const TebOptions& options);

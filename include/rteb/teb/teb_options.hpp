@@ -52,6 +52,11 @@ struct FeasibilityOptions {
   /// 1.5 m/s): five poses alone cover as little as 1 m where the band bunches up before an
   /// obstacle, too late to start a recovery.
   double lookahead_m = 3.0;
+  /// When larger than the checked part above, the footprint collision check alone goes on up to
+  /// this much band length from the start, metres (0: no further). A band that will run through
+  /// a known obstacle a few metres on is a wrong plan even while its first metres are fine; the
+  /// speed and turning-radius limits of such far segments are left to later optimisations.
+  double collision_lookahead_m = 0.0;
   /// Largest distance between two collision-checked poses along a segment, metres; the band is
   /// interpolated (position linearly, heading along the shorter arc) to respect it. > 0.
   double interpolation_step_m = 0.05;
@@ -76,6 +81,8 @@ struct FeasibilityOptions {
     };
     if (check_poses < 1) return fail("check_poses must be >= 1");
     if (!(std::isfinite(lookahead_m) && lookahead_m >= 0.0)) return fail("lookahead_m must be finite and >= 0");
+    if (!(std::isfinite(collision_lookahead_m) && collision_lookahead_m >= 0.0))
+      return fail("collision_lookahead_m must be finite and >= 0");
     if (!(std::isfinite(interpolation_step_m) && interpolation_step_m > 0.0))
       return fail("interpolation_step_m must be finite and > 0");
     if (!(std::isfinite(interpolation_step_rad) && interpolation_step_rad > 0.0))
