@@ -141,6 +141,7 @@ struct HybridAStar::Impl {
   Pose2 start;
   Pose2 goal;
   bool resumable = false;
+  bool start_shot_tried = false;  // a failed shot from the start, tried before the 2-D field
   HybridAStarStatistics totals;  // of the search so far, over Plan and every Resume
   double bin_m = 0.5;
   double heading_bin_rad = 0.0;
@@ -291,6 +292,20 @@ struct HybridAStar::Impl {
     return options.tie_breaking * lambda * std::max(planar, rs.Distance(Pose2(x, y, theta), goal));
   }
 
+  // True when the shortest Reeds–Shepp path from `from` to the goal is collision-free (checked
+  // along its arcs at `step`, reverse segments only when allowed); it is then `*path`.
+  bool ShotIsFree(const Pose2& from, double step, ReedsSheppPath* path) {
+    *path = rs.Shortest(from, goal);
+    bool free = path->valid();
+    Pose2 q = from;
+    for (int i = 0; free && i < path->num_segments; ++i) {
+      const double len = path->segments[static_cast<std::size_t>(i)].length_m;
+      free = (len >= -1e-9 || options.allow_reverse) && TraceArc(q, path->Curvature(i), len, step);
+      q = PropagateArc(q, path->Curvature(i), len);
+    }
+    return free;
+  }
+
   // Expands nodes until the goal, an empty open list or this call's budget; fills `result`.
   void Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* result);
 
@@ -431,6 +446,28 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   s.PrepareRays(step);
   s.bin_m = std::max(1.0, std::round(o.xy_bin_m / bounds.resolution_m)) * bounds.resolution_m;
   s.heading_bin_rad = kTwoPi / o.heading_bins;
+  s.start_shot_tried = false;
+  if (o.heuristic != HybridAStarHeuristic::kPaper && o.analytic_shot_interval > 0) {
+    // The 2-D field costs milliseconds; a free shot from the start makes it unnecessary.
+    ReedsSheppPath shot;
+    s.start_shot_tried = true;
+    s.totals = HybridAStarStatistics();
+    s.totals.analytic_shots = 1;
+    s.totals.nodes_generated = 1;
+    if (s.ShotIsFree(start, step, &shot)) {
+      s.nodes.clear();
+      Node n;
+      n.x = start.x();
+      n.y = start.y();
+      n.theta = start.theta();
+      s.nodes.push_back(n);
+      result.statistics = s.totals;
+      s.Finish(0, &shot, start, &result);
+      result.statistics.collision_checks = s.checks;
+      result.statistics.planning_time_s = elapsed();
+      return result;
+    }
+  }
   if (o.heuristic == HybridAStarHeuristic::kAdmissible) {
     s.obstacle.Build(checker, bounds, s.bin_m, goal);
     if (!std::isfinite(s.obstacle.Lookup(start.x(), start.y())))
@@ -458,6 +495,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     *s.bins.FindOrInsert(s.BinKey(n.x, n.y, n.theta), &inserted) = 0;
     s.open.Push(n.f, n.g, 0);
     result.statistics.nodes_generated = 1;
+    result.statistics.analytic_shots = s.start_shot_tried ? 1 : 0;
   }
 
   s.totals = result.statistics;
@@ -527,23 +565,15 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       break;
     }
     if (o.analytic_shot_interval > 0 && stats.expansions % o.analytic_shot_interval == 0) {
-      ++stats.analytic_shots;
-      const Pose2 from(node.x, node.y, node.theta);
-      const ReedsSheppPath candidate = s.rs.Shortest(from, s.goal);
-      bool free = candidate.valid();
-      bool reverse_ok = true;
-      Pose2 q = from;
-      for (int i = 0; free && i < candidate.num_segments; ++i) {
-        const double len = candidate.segments[static_cast<std::size_t>(i)].length_m;
-        if (len < -1e-9 && !o.allow_reverse) reverse_ok = false;
-        free = reverse_ok && s.TraceArc(q, candidate.Curvature(i), len, step);
-        q = PropagateArc(q, candidate.Curvature(i), len);
-      }
-      if (free) {
-        found = current;
-        shot = candidate;
-        found_by_shot = true;
-        break;
+      // (The start node's shot was already tried, and failed, before the 2-D field was built.)
+      const bool tried = stats.expansions == 0 && s.start_shot_tried;
+      if (!tried) {
+        ++stats.analytic_shots;
+        if (s.ShotIsFree(Pose2(node.x, node.y, node.theta), step, &shot)) {
+          found = current;
+          found_by_shot = true;
+          break;
+        }
       }
     }
     ++stats.expansions;
