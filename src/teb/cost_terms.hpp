@@ -443,38 +443,82 @@ inline double CirclesReach(const std::vector<Circle>& circles) {
 /// Slack for fields that are only nearly 1-Lipschitz (an interpolated distance map), metres.
 inline constexpr double kLipschitzMargin = 0.05;
 
-/// Writes the two obstacle residuals of one circle with clearance d (circle surface to the
-/// nearest obstacle) and returns their slopes d r / d d.
-inline void ObstacleResiduals(double d, double sqrt_w_obs, double sqrt_w_infl, double min_dist, double infl_dist,
-                              double eps, double* r, double* slope) {
-  const Hinge h0 = BoundFromBelow(d, min_dist, eps);
-  const Hinge h1 = BoundFromBelow(d, infl_dist, 0.0);
-  r[0] = sqrt_w_obs * h0.value;
-  r[1] = sqrt_w_infl * h1.value;
-  slope[0] = sqrt_w_obs * h0.slope;
-  slope[1] = sqrt_w_infl * h1.slope;
+/// The obstacle and inflation penalties of one circle with clearance d, folded into one row.
+/// TEB gives each its own row, r_o = sqrt(w_o) h_o(d) and r_i = sqrt(w_i) h_i(d) with the hinges
+/// h_o = max(0, min_dist + eps - d) and h_i = max(0, infl_dist - d). Both depend on d alone, so
+/// their Jacobian rows are multiples of the same gradient of d, and the single row with slope
+/// -sqrt(W), W = the sum of the active weights, and residual (w_o h_o + w_i h_i) / sqrt(W) has
+/// the same gradient J^T r and the same Gauss-Newton matrix J^T J: Levenberg-Marquardt steps and
+/// line searches are the same, with fewer rows for Ceres to check and multiply. The row carries
+/// all of the cost but `correction` = w_o w_i (h_o - h_i)^2 / (2 W) when both hinges are active
+/// (0 otherwise); there h_o - h_i = min_dist + eps - infl_dist is a constant, so the correction
+/// has no derivative and goes into a row with a zero Jacobian (CompactCost).
+struct ObstacleRow {
+  double residual = 0.0;
+  double slope = 0.0;  // d residual / d d
+  double correction = 0.0;
+};
+inline ObstacleRow FoldedObstacleRow(double d, double w_obs, double w_infl, double min_dist, double infl_dist,
+                                     double eps) {
+  const Hinge ho = BoundFromBelow(d, min_dist, eps);
+  const Hinge hi = BoundFromBelow(d, infl_dist, 0.0);
+  const double wo = ho.value > 0.0 ? w_obs : 0.0, wi = hi.value > 0.0 ? w_infl : 0.0;
+  const double w = wo + wi;
+  ObstacleRow row;
+  if (!(w > 0.0)) return row;
+  const double sqrt_w = std::sqrt(w);
+  row.residual = (wo * ho.value + wi * hi.value) / sqrt_w;
+  row.slope = -sqrt_w;
+  if (wo > 0.0 && wi > 0.0) {
+    const double gap = ho.value - hi.value;
+    row.correction = 0.5 * wo * wi * gap * gap / w;
+  }
+  return row;
 }
+
+/// A term whose rows carry its gradient and Gauss-Newton matrix, and all of its cost but a
+/// part C >= 0 that does not change with the parameters wherever it is not 0 (FoldedObstacleRow).
+/// Its last residual is sqrt(2 C) with a zero Jacobian, so that 1/2 |r|^2 is the whole cost; a
+/// StackedCost adds the C of all its such terms into one shared row instead.
+class CompactCost : public ceres::CostFunction {
+ public:
+  /// Writes every row but the last and adds C to *correction.
+  virtual bool EvaluateRows(double const* const* p, double* r, double** j, double* correction) const = 0;
+  bool Evaluate(double const* const* p, double* r, double** j) const final {
+    double correction = 0.0;
+    if (!EvaluateRows(p, r, j, &correction)) return false;
+    const int last = num_residuals() - 1;
+    r[last] = std::sqrt(2.0 * correction);
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    for (std::size_t b = 0; j && b < sizes.size(); ++b)
+      if (j[b])
+        std::fill(j[b] + static_cast<std::size_t>(last) * sizes[b], j[b] + static_cast<std::size_t>(last + 1) * sizes[b],
+                  0.0);
+    return true;
+  }
+};
 
 /// Obstacle clearance of the footprint's covering circles at one pose (TEB EdgeObstacle plus
 /// EdgeInflatedObstacle): for circle k at offset o_k along the heading with radius r_k, the
-/// clearance is d_k = F(x + o_k cos θ, y + o_k sin θ) - r_k with F the clearance field, and
-/// r_{2k} = sqrt(w_obs * scale) max(0, min_dist + eps - d_k), r_{2k+1} = sqrt(w_infl)
-/// max(0, infl_dist - d_k). Block: the pose.
-class ObstacleCost final : public ceres::CostFunction {
+/// clearance is d_k = F(x + o_k cos θ, y + o_k sin θ) - r_k with F the clearance field, and the
+/// cost w_obs * scale / 2 max(0, min_dist + eps - d_k)^2 + w_infl / 2 max(0, infl_dist - d_k)^2,
+/// one row per circle (FoldedObstacleRow) and a last correction row. Block: the pose.
+class ObstacleCost final : public CompactCost {
  public:
   ObstacleCost(const CostContext* context, std::vector<Circle> circles, double weight_obstacle,
                double weight_inflation, double min_dist, double infl_dist, double epsilon,
                HeadingMemo* heading = nullptr)
-      : ctx_(context), circles_(std::move(circles)), w_obs_(weight_obstacle), sqrt_w_infl_(std::sqrt(weight_inflation)),
+      : ctx_(context), circles_(std::move(circles)), w_obs_(weight_obstacle), w_infl_(weight_inflation),
         min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon), heading_(heading) {
-    set_num_residuals(2 * static_cast<int>(circles_.size()));
+    set_num_residuals(static_cast<int>(circles_.size()) + 1);
     mutable_parameter_block_sizes()->push_back(3);
   }
-  bool Evaluate(double const* const* p, double* r, double** j) const override {
+  bool EvaluateRows(double const* const* p, double* r, double** j, double* correction) const override {
     const double* s = p[0];
     const Field2D& field = *ctx_->clearance;
     const std::uint64_t gen = ctx_->field_generation;
     const bool need_grad = j && j[0];
+    const std::size_t nc = circles_.size();
     // No circle can be within the penalty bands: the field is a distance, so a circle at offset
     // o sees at least F(x, y) - |o|. Remembered values answer without a query when they can.
     const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
@@ -482,7 +526,7 @@ class ObstacleCost final : public ceres::CostFunction {
     CosSin(s[2], heading_, &c, &sn);
     // Clear when every circle's remembered clearance proves it, or else the centre's.
     bool clear = true;
-    for (std::size_t k = 0; k < circles_.size() && clear; ++k) {
+    for (std::size_t k = 0; k < nc && clear; ++k) {
       const double o = circles_[k].center_m.x();
       clear = memo_[1 + k].LowerBound(s[0] + o * c, s[1] + o * sn, gen) - circles_[k].radius_m > clear_above;
     }
@@ -495,34 +539,31 @@ class ObstacleCost final : public ceres::CostFunction {
       clear = centre - reach_ > clear_above;
     }
     if (clear) {
-      std::fill(r, r + num_residuals(), 0.0);
-      if (need_grad) std::fill(j[0], j[0] + 3 * num_residuals(), 0.0);
+      std::fill(r, r + nc, 0.0);
+      if (need_grad) std::fill(j[0], j[0] + 3 * nc, 0.0);
       return true;
     }
-    const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
+    const double w_obs = w_obs_ * ctx_->obstacle_weight_scale;
     Eigen::Vector2d grad;
-    for (std::size_t k = 0; k < circles_.size(); ++k) {
+    for (std::size_t k = 0; k < nc; ++k) {
       const double o = circles_[k].center_m.x();
       const double px = s[0] + o * c, py = s[1] + o * sn;
-      double* row = need_grad ? j[0] + 3 * (2 * k) : nullptr;
+      double* row = need_grad ? j[0] + 3 * k : nullptr;
       ClearanceMemo& memo = memo_[1 + k];
       if (memo.LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
-        r[2 * k] = r[2 * k + 1] = 0.0;  // both hinges inactive
-        if (row) std::fill(row, row + 6, 0.0);
+        r[k] = 0.0;  // both hinges inactive
+        if (row) std::fill(row, row + 3, 0.0);
         continue;
       }
       const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
       memo.Store(px, py, f, gen);
-      const double d = f - circles_[k].radius_m;
-      double slope[2];
-      ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + 2 * k, slope);
+      const ObstacleRow h = FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
+      r[k] = h.residual;
+      *correction += h.correction;
       if (row) {
-        const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
-        for (int q = 0; q < 2; ++q) {
-          row[3 * q + 0] = slope[q] * grad.x();
-          row[3 * q + 1] = slope[q] * grad.y();
-          row[3 * q + 2] = slope[q] * dd_dtheta;
-        }
+        row[0] = h.slope * grad.x();
+        row[1] = h.slope * grad.y();
+        row[2] = h.slope * (grad.x() * (-o * sn) + grad.y() * (o * c));
       }
     }
     return true;
@@ -531,32 +572,32 @@ class ObstacleCost final : public ceres::CostFunction {
  private:
   const CostContext* ctx_;
   std::vector<Circle> circles_;
-  double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+  double w_obs_, w_infl_, min_dist_, infl_dist_, eps_;
   double reach_ = CirclesReach(circles_);
   HeadingMemo* heading_;  // not owned; may be null
   // The pose's centre, then each circle (not thread-safe: the optimiser solves on one thread).
   mutable std::vector<ClearanceMemo> memo_ = std::vector<ClearanceMemo>(circles_.size() + 1);
 };
 
-/// The same clearance residuals at `samples` poses interpolated between two consecutive poses
+/// The same clearance cost at `samples` poses interpolated between two consecutive poses
 /// (fractions t = 1/(samples+1), ..., samples/(samples+1); position linear, heading
-/// θ_a + t Δθ), so that a segment cannot cut through an obstacle between its poses.
-/// Blocks: pose a, pose b.
-class SegmentObstacleCost final : public ceres::CostFunction {
+/// θ_a + t Δθ), so that a segment cannot cut through an obstacle between its poses: one row per
+/// sample and circle, then the correction row. Blocks: pose a, pose b.
+class SegmentObstacleCost final : public CompactCost {
  public:
   SegmentObstacleCost(const CostContext* context, std::vector<Circle> circles, int samples, double weight_obstacle,
                       double weight_inflation, double min_dist, double infl_dist, double epsilon)
       : ctx_(context), circles_(std::move(circles)), samples_(samples), w_obs_(weight_obstacle),
-        sqrt_w_infl_(std::sqrt(weight_inflation)), min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
-    set_num_residuals(2 * static_cast<int>(circles_.size()) * samples_);
+        w_infl_(weight_inflation), min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
+    set_num_residuals(static_cast<int>(circles_.size()) * samples_ + 1);
     mutable_parameter_block_sizes()->push_back(3);
     mutable_parameter_block_sizes()->push_back(3);
   }
-  bool Evaluate(double const* const* p, double* r, double** j) const override {
+  bool EvaluateRows(double const* const* p, double* r, double** j, double* correction) const override {
     const double* a = p[0];
     const double* b = p[1];
     const double dtheta = AngleDiff(b[2], a[2]);
-    const double sqrt_w_obs = std::sqrt(w_obs_ * ctx_->obstacle_weight_scale);
+    const double w_obs = w_obs_ * ctx_->obstacle_weight_scale;
     const Field2D& field = *ctx_->clearance;
     const std::uint64_t gen = ctx_->field_generation;
     const std::size_t nc = circles_.size();
@@ -589,36 +630,35 @@ class SegmentObstacleCost final : public ceres::CostFunction {
         clear = centre - reach_ > clear_above;
       }
       if (clear) {
-        zero_rows(2 * static_cast<std::size_t>(i) * nc, 2 * nc);
+        zero_rows(static_cast<std::size_t>(i) * nc, nc);
         continue;
       }
       for (std::size_t k = 0; k < nc; ++k) {
         const double o = circles_[k].center_m.x();
         const double px = x + o * c, py = y + o * sn;
-        const std::size_t row0 = 2 * (static_cast<std::size_t>(i) * nc + k);
+        const std::size_t row = static_cast<std::size_t>(i) * nc + k;
         if (memo[1 + k].LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
-          zero_rows(row0, 2);  // both hinges inactive
+          zero_rows(row, 1);  // both hinges inactive
           continue;
         }
         const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
         memo[1 + k].Store(px, py, f, gen);
-        const double d = f - circles_[k].radius_m;
-        double slope[2];
-        ObstacleResiduals(d, sqrt_w_obs, sqrt_w_infl_, min_dist_, infl_dist_, eps_, r + row0, slope);
+        const ObstacleRow h =
+            FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
+        r[row] = h.residual;
+        *correction += h.correction;
         if (!need_grad) continue;
-        const double dd_dtheta = grad.x() * (-o * sn) + grad.y() * (o * c);
-        for (int q = 0; q < 2; ++q) {
-          const std::size_t row = row0 + static_cast<std::size_t>(q);
-          if (j[0]) {
-            j[0][3 * row + 0] = slope[q] * (1.0 - t) * grad.x();
-            j[0][3 * row + 1] = slope[q] * (1.0 - t) * grad.y();
-            j[0][3 * row + 2] = slope[q] * (1.0 - t) * dd_dtheta;
-          }
-          if (j[1]) {
-            j[1][3 * row + 0] = slope[q] * t * grad.x();
-            j[1][3 * row + 1] = slope[q] * t * grad.y();
-            j[1][3 * row + 2] = slope[q] * t * dd_dtheta;
-          }
+        const double gx = h.slope * grad.x(), gy = h.slope * grad.y();
+        const double gt = h.slope * (grad.x() * (-o * sn) + grad.y() * (o * c));
+        if (j[0]) {
+          j[0][3 * row + 0] = (1.0 - t) * gx;
+          j[0][3 * row + 1] = (1.0 - t) * gy;
+          j[0][3 * row + 2] = (1.0 - t) * gt;
+        }
+        if (j[1]) {
+          j[1][3 * row + 0] = t * gx;
+          j[1][3 * row + 1] = t * gy;
+          j[1][3 * row + 2] = t * gt;
         }
       }
     }
@@ -629,7 +669,7 @@ class SegmentObstacleCost final : public ceres::CostFunction {
   const CostContext* ctx_;
   std::vector<Circle> circles_;
   int samples_;
-  double w_obs_, sqrt_w_infl_, min_dist_, infl_dist_, eps_;
+  double w_obs_, w_infl_, min_dist_, infl_dist_, eps_;
   double reach_ = CirclesReach(circles_);
   // Per sample: its centre, then each circle (not thread-safe, as ObstacleCost's).
   mutable std::vector<ClearanceMemo> memo_ =
@@ -687,7 +727,8 @@ class ShortestPathCost final : public ceres::SizedCostFunction<1, 3, 3> {
 /// Several terms over (subsets of) the same parameter blocks stacked into one residual block:
 /// fewer, larger blocks cost Ceres less per evaluation than many tiny ones, while each term
 /// stays a small object of its own. Term t maps its parameter block k onto the stacked block
-/// blocks[k]; its residuals occupy the next rows. Takes ownership of the terms.
+/// blocks[k]; its residuals occupy the next rows. The correction rows of CompactCost terms are
+/// added into one last row. Takes ownership of the terms.
 class StackedCost final : public ceres::CostFunction {
  public:
   /// `block_sizes`: sizes of the stacked cost's parameter blocks.
@@ -697,8 +738,12 @@ class StackedCost final : public ceres::CostFunction {
   }
   /// Adds a term whose parameter block k is the stacked block blocks[k].
   void Add(ceres::CostFunction* term, std::vector<int> blocks) {
-    terms_.push_back({std::unique_ptr<ceres::CostFunction>(term), std::move(blocks), num_residuals()});
-    set_num_residuals(num_residuals() + term->num_residuals());
+    const auto* compact = dynamic_cast<const CompactCost*>(term);
+    const int row = num_residuals() - (correction_row_ ? 1 : 0);
+    const int rows = term->num_residuals() - (compact ? 1 : 0);
+    terms_.push_back({std::unique_ptr<ceres::CostFunction>(term), compact, std::move(blocks), row, rows});
+    correction_row_ = correction_row_ || compact;
+    set_num_residuals(row + rows + (correction_row_ ? 1 : 0));
   }
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const std::vector<int32_t>& sizes = parameter_block_sizes();
@@ -709,14 +754,18 @@ class StackedCost final : public ceres::CostFunction {
     }
     const double* tp[kMaxBlocks];
     double* tj[kMaxBlocks];
+    double correction = 0.0;
     for (const Term& t : terms_) {
       for (std::size_t k = 0; k < t.blocks.size(); ++k) {
         const int b = t.blocks[k];
         tp[k] = p[b];
         tj[k] = j && j[b] ? j[b] + static_cast<std::size_t>(t.row) * sizes[b] : nullptr;
       }
-      if (!t.cost->Evaluate(tp, r + t.row, j ? tj : nullptr)) return false;
+      const bool ok = t.compact ? t.compact->EvaluateRows(tp, r + t.row, j ? tj : nullptr, &correction)
+                                : t.cost->Evaluate(tp, r + t.row, j ? tj : nullptr);
+      if (!ok) return false;
     }
+    if (correction_row_) r[rows - 1] = std::sqrt(2.0 * correction);  // its Jacobian row stays 0
     return true;
   }
 
@@ -724,10 +773,13 @@ class StackedCost final : public ceres::CostFunction {
   static constexpr std::size_t kMaxBlocks = 8;
   struct Term {
     std::unique_ptr<ceres::CostFunction> cost;
+    const CompactCost* compact;  // the same term when it is a CompactCost, else null
     std::vector<int> blocks;
     int row;
+    int rows;  // rows in the stack (a compact term's correction row goes into the shared one)
   };
   std::vector<Term> terms_;
+  bool correction_row_ = false;
 };
 
 }  // namespace teb_internal

@@ -193,15 +193,15 @@ TEST_F(CostTermsTest, Obstacle) {
   ctx.obstacle_weight_scale = 4.0;
   const auto circles = Footprint::Hunter2().CoveringCircles(3);
   ObstacleCost f(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
-  EXPECT_EQ(f.num_residuals(), 6);
+  EXPECT_EQ(f.num_residuals(), 4);  // one row per circle and the correction row
   std::vector<int> active;
   for (int i = 0; i < 300; ++i) CheckJacobian(f, {RandomPose(2.5)}, &active);
   ExpectAllActiveSometimes(active);
 }
 
 TEST_F(CostTermsTest, ObstacleValue) {
-  // One circle of radius 0.4 m at the rear axle, 0.3 m clearance: residual sqrt(50 * 2) *
-  // (0.5 + 0.05 - 0.3) and sqrt(0.1) * (0.6 - 0.3).
+  // One circle of radius 0.4 m at the rear axle, 0.3 m clearance: TEB's residuals sqrt(50 * 2) *
+  // (0.5 + 0.05 - 0.3) and sqrt(0.1) * (0.6 - 0.3) folded into one row and the correction row.
   const teb_test::DiscField field({{Eigen::Vector2d(1.0, 0.0), 0.3}});
   CostContext ctx;
   ctx.clearance = &field;
@@ -210,8 +210,32 @@ TEST_F(CostTermsTest, ObstacleValue) {
   c.radius_m = 0.4;
   ObstacleCost f(&ctx, {c}, 50.0, 0.1, 0.5, 0.6, 0.05);
   const auto r = Eval(f, {{0.0, 0.0, 1.0}}, nullptr);
-  EXPECT_NEAR(r[0], std::sqrt(100.0) * 0.25, 1e-12);
-  EXPECT_NEAR(r[1], std::sqrt(0.1) * 0.3, 1e-12);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_NEAR(r[0], (100.0 * 0.25 + 0.1 * 0.3) / std::sqrt(100.1), 1e-12);
+  EXPECT_NEAR(r[0] * r[0] + r[1] * r[1], 100.0 * 0.25 * 0.25 + 0.1 * 0.3 * 0.3, 1e-12);
+}
+
+// One folded row per circle (FoldedObstacleRow) carries the cost, the gradient and the
+// Gauss-Newton matrix of TEB's two rows (obstacle and inflation), whichever hinges are active.
+TEST(FoldedObstacleRow, SameCostGradientAndGaussNewtonAsTwoRows) {
+  struct Case {
+    double w_obs, w_infl, min_dist, infl_dist, eps;
+  };
+  const Case cases[] = {{50.0, 0.1, 0.5, 0.6, 0.05}, {400.0, 0.1, 0.5, 0.6, 0.05}, {50.0, 0.0, 0.5, 0.6, 0.05},
+                        {0.0, 0.1, 0.5, 0.6, 0.05},  {50.0, 2.0, 0.5, 0.5, 0.05},  {50.0, 0.1, 0.3, 1.0, 0.0}};
+  for (const Case& c : cases) {
+    for (double d = -0.2; d < 1.2; d += 0.0123) {
+      const Hinge ho = BoundFromBelow(d, c.min_dist, c.eps), hi = BoundFromBelow(d, c.infl_dist, 0.0);
+      const double ro = std::sqrt(c.w_obs) * ho.value, ri = std::sqrt(c.w_infl) * hi.value;
+      const double so = std::sqrt(c.w_obs) * ho.slope, si = std::sqrt(c.w_infl) * hi.slope;
+      const ObstacleRow row = FoldedObstacleRow(d, c.w_obs, c.w_infl, c.min_dist, c.infl_dist, c.eps);
+      const double tol = 1e-12 * (1.0 + c.w_obs + c.w_infl);
+      EXPECT_GE(row.correction, 0.0);
+      EXPECT_NEAR(0.5 * row.residual * row.residual + row.correction, 0.5 * (ro * ro + ri * ri), tol) << "d " << d;
+      EXPECT_NEAR(row.slope * row.residual, so * ro + si * ri, tol) << "d " << d;  // J^T r
+      EXPECT_NEAR(row.slope * row.slope, so * so + si * si, tol) << "d " << d;     // J^T J
+    }
+  }
 }
 
 TEST_F(CostTermsTest, SegmentObstacle) {
@@ -220,13 +244,55 @@ TEST_F(CostTermsTest, SegmentObstacle) {
   ctx.clearance = &field;
   const auto circles = Footprint::Hunter2().CoveringCircles(2);
   SegmentObstacleCost f(&ctx, circles, 2, 50.0, 0.1, 0.5, 0.6, 0.05);
-  EXPECT_EQ(f.num_residuals(), 8);
+  EXPECT_EQ(f.num_residuals(), 5);  // 2 samples x 2 circles and the correction row
   std::vector<int> active;
   for (int i = 0; i < 300; ++i) {
     const auto a = RandomPose(2.5);
     CheckJacobian(f, {a, NextPose(a, 0.5)}, &active);
   }
   ExpectAllActiveSometimes(active);
+}
+
+// A stack adds the correction rows of its compact terms into one row: the same cost as the
+// terms on their own, and the same rows and Jacobians otherwise.
+TEST_F(CostTermsTest, StackedCorrectionRowKeepsTheCost) {
+  const teb_test::DiscField field({{Eigen::Vector2d(0.3, -0.2), 0.5}, {Eigen::Vector2d(-1.2, 1.0), 0.3}});
+  CostContext ctx;
+  ctx.clearance = &field;
+  ctx.obstacle_weight_scale = 2.0;
+  const auto circles = Footprint::Hunter2().CoveringCircles(3);
+  const SegmentObstacleCost seg(&ctx, circles, 1, 50.0, 0.1, 0.5, 0.6, 0.05);
+  const ObstacleCost obs(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+  StackedCost stack({3, 3});
+  stack.Add(new SegmentObstacleCost(&ctx, circles, 1, 50.0, 0.1, 0.5, 0.6, 0.05), {0, 1});
+  stack.Add(new ObstacleCost(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05), {1});
+  ASSERT_EQ(stack.num_residuals(), 3 + 3 + 1);
+  auto half_sq = [](const std::vector<double>& r, std::size_t n) {
+    double c = 0.0;
+    for (std::size_t i = 0; i < n; ++i) c += 0.5 * r[i] * r[i];
+    return c;
+  };
+  int corrected = 0;
+  for (int i = 0; i < 300; ++i) {
+    const auto a = RandomPose(2.5), b = NextPose(a, 0.4);
+    Blocks js, jo, jst;
+    const auto rs = Eval(seg, {a, b}, &js), ro = Eval(obs, {b}, &jo), rst = Eval(stack, {a, b}, &jst);
+    EXPECT_NEAR(half_sq(rst, rst.size()), half_sq(rs, rs.size()) + half_sq(ro, ro.size()), 1e-9) << "case " << i;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(rst[k], rs[k]);
+      EXPECT_EQ(rst[3 + k], ro[k]);
+      for (std::size_t c = 0; c < 3; ++c) {
+        EXPECT_EQ(jst[0][3 * k + c], js[0][3 * k + c]);
+        EXPECT_EQ(jst[1][3 * k + c], js[1][3 * k + c]);
+        EXPECT_EQ(jst[0][3 * (3 + k) + c], 0.0);
+        EXPECT_EQ(jst[1][3 * (3 + k) + c], jo[0][3 * k + c]);
+      }
+    }
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(jst[0][18 + c], 0.0);  // the correction row
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(jst[1][18 + c], 0.0);
+    corrected += rst[6] > 0.0;
+  }
+  EXPECT_GT(corrected, 0);
 }
 
 TEST_F(CostTermsTest, ViaPointAndShortestPath) {
