@@ -55,6 +55,8 @@ struct ClearanceMemo {
   double x = 0.0;
   double y = 0.0;
   double value = 0.0;
+  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
+  bool has_gradient = false;
   std::uint64_t generation = 0;  // 0: empty
 
   /// A lower bound of F(px, py); -infinity when nothing valid is remembered.
@@ -67,7 +69,24 @@ struct ClearanceMemo {
     x = px;
     y = py;
     value = v;
+    has_gradient = false;
     generation = current;
+  }
+  /// F(px, py) (and its gradient when `grad` is not null) from the field, or from the memo when
+  /// it holds exactly this point: Ceres evaluates the point a line search ends at twice more
+  /// (the candidate's cost, then its Jacobian), and the same query gives the same answer.
+  double Query(const Field2D& field, double px, double py, Eigen::Vector2d* grad, std::uint64_t current) {
+    if (generation == current && x == px && y == py && (has_gradient || !grad)) {
+      if (grad) *grad = gradient;
+      return value;
+    }
+    const double v = field.Evaluate(px, py, grad);
+    Store(px, py, v, current);
+    if (grad) {
+      gradient = *grad;
+      has_gradient = true;
+    }
+    return v;
   }
 };
 
@@ -174,9 +193,13 @@ struct MotionMemo {
   HeadingMemo* heading_a = nullptr;  // the memo of pose a's heading, if any
 };
 
-/// ComputeSegmentMotion through `memo` when there is one.
-inline SegmentMotion MotionOf(const double* a, const double* b, double dt, MotionMemo* memo) {
-  if (!memo) return ComputeSegmentMotion(a, b, dt);
+/// ComputeSegmentMotion through `memo` when there is one, else into `local`.
+inline const SegmentMotion& MotionOf(const double* a, const double* b, double dt, MotionMemo* memo,
+                                     SegmentMotion* local) {
+  if (!memo) {
+    *local = ComputeSegmentMotion(a, b, dt);
+    return *local;
+  }
   const double key[7] = {a[0], a[1], a[2], b[0], b[1], b[2], dt};
   bool same = true;
   for (int k = 0; k < 7 && same; ++k) same = memo->key[k] == key[k];
@@ -185,6 +208,31 @@ inline SegmentMotion MotionOf(const double* a, const double* b, double dt, Motio
     std::copy(key, key + 7, memo->key);
   }
   return memo->motion;
+}
+
+/// The heading change Δθ = AngleDiff(θ_b, θ_a) of a segment and sin, cos of Δθ / 2, for the last
+/// (θ_a, θ_b) asked for: the kinematics and segment-obstacle terms share it, and a point Ceres
+/// evaluates again finds it (a pure memo keyed by the values). Not thread-safe, as HeadingMemo.
+struct TurnMemo {
+  double theta_a = std::numeric_limits<double>::quiet_NaN();  // NaN never matches
+  double theta_b = 0.0;
+  double dtheta = 0.0;
+  double sin_half = 0.0;
+  double cos_half = 1.0;
+};
+
+/// The turn of (theta_a, theta_b): through `memo` when there is one, else computed into `local`.
+inline const TurnMemo& TurnOf(double theta_a, double theta_b, TurnMemo* memo, TurnMemo* local) {
+  TurnMemo* t = memo ? memo : local;
+  if (!memo || !(t->theta_a == theta_a && t->theta_b == theta_b)) {
+    t->theta_a = theta_a;
+    t->theta_b = theta_b;
+    t->dtheta = AngleDiff(theta_b, theta_a);
+    const double half = 0.5 * t->dtheta;
+    t->sin_half = std::sin(half);
+    t->cos_half = std::cos(half);
+  }
+  return *t;
 }
 
 /// Time optimality: r = sqrt(w) * Delta T. Block: dt.
@@ -210,7 +258,8 @@ class VelocityCost final : public ceres::SizedCostFunction<2, 3, 3, 1> {
       : sv_(std::sqrt(weight_v)), sw_(std::sqrt(weight_omega)), v_lo_(-max_reverse_speed), v_hi_(max_speed),
         w_max_(max_omega), eps_(epsilon), memo_(memo) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
-    const SegmentMotion m = MotionOf(p[0], p[1], p[2][0], memo_);
+    SegmentMotion local;
+    const SegmentMotion& m = MotionOf(p[0], p[1], p[2][0], memo_, &local);
     const Hinge hv = BoundToInterval(m.v, v_lo_, v_hi_, eps_);
     const Hinge hw = BoundToInterval(m.omega, -w_max_, w_max_, eps_);
     r[0] = sv_ * hv.value;
@@ -245,8 +294,9 @@ class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1>
       : sa_(std::sqrt(weight_a)), sw_(std::sqrt(weight_alpha)), a_max_(max_accel), alpha_max_(max_alpha),
         eps_(epsilon), memo_1_(memo_1), memo_2_(memo_2) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
-    const SegmentMotion m1 = MotionOf(p[0], p[1], p[3][0], memo_1_);
-    const SegmentMotion m2 = MotionOf(p[1], p[2], p[4][0], memo_2_);
+    SegmentMotion local_1, local_2;
+    const SegmentMotion& m1 = MotionOf(p[0], p[1], p[3][0], memo_1_, &local_1);
+    const SegmentMotion& m2 = MotionOf(p[1], p[2], p[4][0], memo_2_, &local_2);
     const double total = p[3][0] + p[4][0];
     const double acc = 2.0 * (m2.v - m1.v) / total;
     const double alpha = 2.0 * (m2.omega - m1.omega) / total;
@@ -303,7 +353,8 @@ class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 
         a_max_(max_accel), alpha_max_(max_alpha), eps_(epsilon), memo_(memo) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double dt = p[2][0];
-    const SegmentMotion m = MotionOf(p[0], p[1], dt, memo_);
+    SegmentMotion local;
+    const SegmentMotion& m = MotionOf(p[0], p[1], dt, memo_, &local);
     const double factor = at_start_ ? 2.0 : -2.0;
     const double v_ref = at_start_ ? ctx_->start_v : ctx_->goal_v;
     const double w_ref = at_start_ ? ctx_->start_omega : ctx_->goal_omega;
@@ -345,9 +396,9 @@ class BoundaryAccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 
 class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
  public:
   KinematicsCost(double weight_nh, double weight_radius, double min_turning_radius, HeadingMemo* heading_a = nullptr,
-                 HeadingMemo* heading_b = nullptr)
+                 HeadingMemo* heading_b = nullptr, TurnMemo* turn = nullptr)
       : snh_(std::sqrt(weight_nh)), sr_(std::sqrt(weight_radius)), rho_min_(min_turning_radius),
-        heading_a_(heading_a), heading_b_(heading_b) {}
+        heading_a_(heading_a), heading_b_(heading_b), turn_(turn) {}
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const double* a = p[0];
     const double* b = p[1];
@@ -357,15 +408,16 @@ class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
     CosSin(b[2], heading_b_, &cb, &sb);
     r[0] = snh_ * ((ca + cb) * dy - (sa + sb) * dx);
     const double dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
-    const double half = 0.5 * AngleDiff(b[2], a[2]);
-    const double s_half = std::abs(std::sin(half));
+    TurnMemo local;
+    const TurnMemo& turn = TurnOf(a[2], b[2], turn_, &local);
+    const double s_half = std::abs(turn.sin_half);
     const double rho = s_half > 1e-9 ? dist / (2.0 * s_half) : rho_min_;
     const bool active = s_half > 1e-9 && rho < rho_min_;
     r[1] = active ? sr_ * (rho_min_ - rho) : 0.0;
     if (!j) return true;
     // d rho / d dist = 1 / (2 |s|); d rho / d Δθ = -rho cot(Δθ/2) / 2 (the sign of Δθ cancels).
     const double drho_ddist = active ? 1.0 / (2.0 * s_half) : 0.0;
-    const double drho_dtheta = active ? -0.5 * rho * std::cos(half) / std::sin(half) : 0.0;
+    const double drho_dtheta = active ? -0.5 * rho * turn.cos_half / turn.sin_half : 0.0;
     const double kd = -sr_ * drho_ddist / dist;  // d r_1 / d dx = kd * dx
     const double kt = -sr_ * drho_dtheta;        // d r_1 / d Δθ
     if (j[0]) {
@@ -391,6 +443,7 @@ class KinematicsCost final : public ceres::SizedCostFunction<2, 3, 3> {
   double snh_, sr_, rho_min_;
   HeadingMemo* heading_a_;  // not owned; may be null
   HeadingMemo* heading_b_;
+  TurnMemo* turn_;
 };
 
 /// Forward drive only (used when reversing is forbidden): r = sqrt(w) max(0, -u / |d|_s) with
@@ -533,8 +586,7 @@ class ObstacleCost final : public CompactCost {
     if (!clear) {
       double centre = memo_[0].LowerBound(s[0], s[1], gen);
       if (centre - reach_ <= clear_above) {
-        centre = field.Evaluate(s[0], s[1], nullptr);
-        memo_[0].Store(s[0], s[1], centre, gen);
+        centre = memo_[0].Query(field, s[0], s[1], nullptr, gen);
       }
       clear = centre - reach_ > clear_above;
     }
@@ -555,8 +607,7 @@ class ObstacleCost final : public CompactCost {
         if (row) std::fill(row, row + 3, 0.0);
         continue;
       }
-      const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
-      memo.Store(px, py, f, gen);
+      const double f = memo.Query(field, px, py, need_grad ? &grad : nullptr, gen);
       const ObstacleRow h = FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
       r[k] = h.residual;
       *correction += h.correction;
@@ -586,9 +637,10 @@ class ObstacleCost final : public CompactCost {
 class SegmentObstacleCost final : public CompactCost {
  public:
   SegmentObstacleCost(const CostContext* context, std::vector<Circle> circles, int samples, double weight_obstacle,
-                      double weight_inflation, double min_dist, double infl_dist, double epsilon)
+                      double weight_inflation, double min_dist, double infl_dist, double epsilon,
+                      TurnMemo* turn = nullptr)
       : ctx_(context), circles_(std::move(circles)), samples_(samples), w_obs_(weight_obstacle),
-        w_infl_(weight_inflation), min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon) {
+        w_infl_(weight_inflation), min_dist_(min_dist), infl_dist_(infl_dist), eps_(epsilon), turn_(turn) {
     set_num_residuals(static_cast<int>(circles_.size()) * samples_ + 1);
     mutable_parameter_block_sizes()->push_back(3);
     mutable_parameter_block_sizes()->push_back(3);
@@ -596,7 +648,8 @@ class SegmentObstacleCost final : public CompactCost {
   bool EvaluateRows(double const* const* p, double* r, double** j, double* correction) const override {
     const double* a = p[0];
     const double* b = p[1];
-    const double dtheta = AngleDiff(b[2], a[2]);
+    TurnMemo local;
+    const double dtheta = TurnOf(a[2], b[2], turn_, &local).dtheta;
     const double w_obs = w_obs_ * ctx_->obstacle_weight_scale;
     const Field2D& field = *ctx_->clearance;
     const std::uint64_t gen = ctx_->field_generation;
@@ -613,8 +666,8 @@ class SegmentObstacleCost final : public CompactCost {
       const double t = static_cast<double>(i + 1) / (samples_ + 1);
       const double x = a[0] + t * (b[0] - a[0]), y = a[1] + t * (b[1] - a[1]);
       ClearanceMemo* memo = &memo_[static_cast<std::size_t>(i) * (nc + 1)];
-      const double theta = a[2] + t * dtheta;
-      const double c = std::cos(theta), sn = std::sin(theta);
+      double c, sn;
+      CosSin(a[2] + t * dtheta, &sample_heading_[static_cast<std::size_t>(i)], &c, &sn);
       // Clear when every circle's remembered clearance proves it, or else the centre's.
       bool clear = true;
       for (std::size_t k = 0; k < nc && clear; ++k) {
@@ -624,8 +677,7 @@ class SegmentObstacleCost final : public CompactCost {
       if (!clear) {
         double centre = memo[0].LowerBound(x, y, gen);
         if (centre - reach_ <= clear_above) {
-          centre = field.Evaluate(x, y, nullptr);
-          memo[0].Store(x, y, centre, gen);
+          centre = memo[0].Query(field, x, y, nullptr, gen);
         }
         clear = centre - reach_ > clear_above;
       }
@@ -641,8 +693,7 @@ class SegmentObstacleCost final : public CompactCost {
           zero_rows(row, 1);  // both hinges inactive
           continue;
         }
-        const double f = field.Evaluate(px, py, need_grad ? &grad : nullptr);
-        memo[1 + k].Store(px, py, f, gen);
+        const double f = memo[1 + k].Query(field, px, py, need_grad ? &grad : nullptr, gen);
         const ObstacleRow h =
             FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
         r[row] = h.residual;
@@ -670,10 +721,13 @@ class SegmentObstacleCost final : public CompactCost {
   std::vector<Circle> circles_;
   int samples_;
   double w_obs_, w_infl_, min_dist_, infl_dist_, eps_;
+  TurnMemo* turn_;  // not owned; may be null
   double reach_ = CirclesReach(circles_);
   // Per sample: its centre, then each circle (not thread-safe, as ObstacleCost's).
   mutable std::vector<ClearanceMemo> memo_ =
       std::vector<ClearanceMemo>(static_cast<std::size_t>(samples_) * (circles_.size() + 1));
+  // Per sample: cos and sin of its heading (the same values at a re-evaluated point).
+  mutable std::vector<HeadingMemo> sample_heading_ = std::vector<HeadingMemo>(static_cast<std::size_t>(samples_));
 };
 
 /// Attraction to a via-point: r = sqrt(w) (x - x_v, y - y_v). Block: the pose.
@@ -744,13 +798,19 @@ class StackedCost final : public ceres::CostFunction {
     terms_.push_back({std::unique_ptr<ceres::CostFunction>(term), compact, std::move(blocks), row, rows});
     correction_row_ = correction_row_ || compact;
     set_num_residuals(row + rows + (correction_row_ ? 1 : 0));
+    UpdateZeroRuns();
   }
   bool Evaluate(double const* const* p, double* r, double** j) const override {
     const std::vector<int32_t>& sizes = parameter_block_sizes();
     const int rows = num_residuals();
     if (j) {
-      for (std::size_t b = 0; b < sizes.size(); ++b)
-        if (j[b]) std::fill(j[b], j[b] + static_cast<std::size_t>(rows) * sizes[b], 0.0);
+      // Every term writes all of its rows of its blocks; the rest of the Jacobian is 0.
+      for (const ZeroRun& z : zero_runs_) {
+        const auto b = static_cast<std::size_t>(z.block);
+        if (j[b])
+          std::fill(j[b] + static_cast<std::size_t>(z.row) * sizes[b],
+                    j[b] + static_cast<std::size_t>(z.row + z.rows) * sizes[b], 0.0);
+      }
     }
     const double* tp[kMaxBlocks];
     double* tj[kMaxBlocks];
@@ -778,7 +838,34 @@ class StackedCost final : public ceres::CostFunction {
     int row;
     int rows;  // rows in the stack (a compact term's correction row goes into the shared one)
   };
+  // Rows [row, row + rows) of stacked block `block` that no term writes.
+  struct ZeroRun {
+    int block;
+    int row;
+    int rows;
+  };
+  void UpdateZeroRuns() {
+    zero_runs_.clear();
+    const int n = num_residuals();
+    for (int b = 0; b < static_cast<int>(parameter_block_sizes().size()); ++b) {
+      std::vector<bool> written(static_cast<std::size_t>(n), false);
+      for (const Term& t : terms_)
+        if (std::find(t.blocks.begin(), t.blocks.end(), b) != t.blocks.end())
+          std::fill(written.begin() + t.row, written.begin() + t.row + t.rows, true);
+      for (int i = 0; i < n;) {
+        if (written[static_cast<std::size_t>(i)]) {
+          ++i;
+          continue;
+        }
+        int e = i;
+        while (e < n && !written[static_cast<std::size_t>(e)]) ++e;
+        zero_runs_.push_back({b, i, e - i});
+        i = e;
+      }
+    }
+  }
   std::vector<Term> terms_;
+  std::vector<ZeroRun> zero_runs_;
   bool correction_row_ = false;
 };
 

@@ -79,11 +79,12 @@ struct TebOptimizer::Impl {
   teb_internal::CostContext context;
   std::vector<Circle> circles;
   std::unique_ptr<ceres::Problem> problem;
-  // Per pose and per segment: the headings' cos/sin and the segments' motion, shared by the terms
-  // of one evaluation (value-keyed memos, see cost_terms.hpp); max_samples long, so that the
-  // terms' pointers stay valid.
+  // Per pose and per segment: the headings' cos/sin, the segments' motion and turn, shared by the
+  // terms of one evaluation (value-keyed memos, see cost_terms.hpp); max_samples long, so that
+  // the terms' pointers stay valid.
   std::vector<teb_internal::HeadingMemo> heading_memo;
   std::vector<teb_internal::MotionMemo> motion_memo;
+  std::vector<teb_internal::TurnMemo> turn_memo;
   // The cost functions, kept across rebuilds (the problem does not own them): a term depends
   // only on the options and its segment's index, and on whether the segment is the first, an
   // inner or the last one, so a rebuild after a resize reuses them instead of allocating anew.
@@ -108,6 +109,7 @@ struct TebOptimizer::Impl {
     band.Reserve(o.max_samples + 1);
     heading_memo.resize(static_cast<std::size_t>(o.max_samples) + 1);
     motion_memo.resize(static_cast<std::size_t>(o.max_samples));
+    turn_memo.resize(static_cast<std::size_t>(o.max_samples));
     for (std::size_t i = 0; i < motion_memo.size(); ++i) motion_memo[i].heading_a = &heading_memo[i];
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -166,6 +168,7 @@ struct TebOptimizer::Impl {
     const int n = band.PoseCount();
     auto heading = [this](int i) { return &heading_memo[static_cast<std::size_t>(i)]; };
     auto motion = [this](int i) { return &motion_memo[static_cast<std::size_t>(i)]; };
+    auto turn = [this](int i) { return &turn_memo[static_cast<std::size_t>(i)]; };
     for (int i = 0; i < n; ++i) problem->AddParameterBlock(band.mutable_pose_data(i), 3);
     problem->SetParameterBlockConstant(band.mutable_pose_data(0));
     problem->SetParameterBlockConstant(band.mutable_pose_data(n - 1));
@@ -191,14 +194,14 @@ struct TebOptimizer::Impl {
                                 m.max_speed_mps, o.max_angular_speed_radps, eps, motion(i)),
                {0, 1, 2});
       seg->Add(new KinematicsCost(o.weight_kinematics_nh, o.weight_kinematics_turning_radius, m.MinTurningRadius(),
-                                  heading(i), heading(i + 1)),
+                                  heading(i), heading(i + 1), turn(i)),
                {0, 1});
       if (forbid_reverse && o.weight_kinematics_forward_drive > 0.0)
         seg->Add(new ForwardDriveCost(o.weight_kinematics_forward_drive, heading(i)), {0, 1});
       if (o.weight_shortest_path > 0.0) seg->Add(new ShortestPathCost(o.weight_shortest_path), {0, 1});
       if (obstacles && o.obstacle_samples_per_segment > 0)
         seg->Add(new SegmentObstacleCost(&context, circles, o.obstacle_samples_per_segment, o.weight_obstacle,
-                                         o.weight_inflation, o.min_obstacle_dist_m, o.inflation_dist_m, eps),
+                                         o.weight_inflation, o.min_obstacle_dist_m, o.inflation_dist_m, eps, turn(i)),
                  {0, 1});
       if (obstacles && i + 2 < n)
         seg->Add(new ObstacleCost(&context, circles, o.weight_obstacle, o.weight_inflation, o.min_obstacle_dist_m,

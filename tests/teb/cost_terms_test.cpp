@@ -309,9 +309,9 @@ TEST_F(CostTermsTest, ViaPointAndShortestPath) {
 }
 
 // The remembered clearances (ClearanceMemo) only ever skip queries whose hinges would be
-// inactive: along a walk of small steps (as a line search makes) a term that remembers gives
-// exactly the residuals and Jacobians of a fresh term at every step, and a new field generation
-// forgets what the old field said.
+// inactive or whose point they hold exactly: along a walk of small steps (as a line search makes)
+// a term that remembers gives exactly the residuals and Jacobians of a fresh term at every step,
+// also when a point repeats, and a new field generation forgets what the old field said.
 TEST_F(CostTermsTest, ObstacleMemoChangesNothing) {
   const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}, {Eigen::Vector2d(-1.5, 0.8), 0.6}});
   CostContext ctx;
@@ -339,6 +339,14 @@ TEST_F(CostTermsTest, ObstacleMemoChangesNothing) {
     const auto rs = Eval(kept_seg, {a, b}, with_jacobians ? &jk : nullptr);
     EXPECT_EQ(rs, Eval(fresh_seg, {a, b}, with_jacobians ? &jf : nullptr)) << "step " << i;
     EXPECT_EQ(jk, jf) << "step " << i;
+    // The same point again, as Ceres evaluates a line search's last point (cost, then Jacobian):
+    // answered from the memo where it holds the point, with the same values.
+    if (i % 3 == 0) {
+      EXPECT_EQ(Eval(kept, {a}, &jk), Eval(fresh, {a}, &jf)) << "step " << i;
+      EXPECT_EQ(jk, jf) << "step " << i;
+      EXPECT_EQ(Eval(kept_seg, {a, b}, &jk), Eval(fresh_seg, {a, b}, &jf)) << "step " << i;
+      EXPECT_EQ(jk, jf) << "step " << i;
+    }
     for (double v : rk) active += v != 0.0;
   }
   EXPECT_GT(active, 0);
@@ -355,27 +363,30 @@ TEST_F(CostTermsTest, ObstacleMemoChangesNothing) {
   EXPECT_GT(*std::max_element(r.begin(), r.end()), 0.0);
 }
 
-// The heading and motion memos shared by the terms of one evaluation change no residual and no
-// Jacobian: the same terms with and without memos agree exactly, also when the poses change
+// The heading, motion and turn memos shared by the terms of one evaluation change no residual and
+// no Jacobian: the same terms with and without memos agree exactly, also when the poses change
 // between calls or only some of them do.
 TEST_F(CostTermsTest, HeadingAndMotionMemosChangeNothing) {
   CostContext ctx;
   ctx.start_v = 0.4;
   HeadingMemo ha, hb, hc;
   MotionMemo m1, m2;
+  TurnMemo turn;
   m1.heading_a = &ha;
   m2.heading_a = &hb;
   const VelocityCost vel(2.0, 1.0, 0.8, 1.5, 0.3, 0.05), vel_m(2.0, 1.0, 0.8, 1.5, 0.3, 0.05, &m1);
   const AccelerationCost acc(1.0, 1.0, 1.0, 0.5, 0.05), acc_m(1.0, 1.0, 1.0, 0.5, 0.05, &m1, &m2);
   const BoundaryAccelerationCost bnd(true, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05),
       bnd_m(true, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05, &m1);
-  const KinematicsCost kin(1000.0, 100.0, 1.6), kin_m(1000.0, 100.0, 1.6, &hb, &hc);
+  const KinematicsCost kin(1000.0, 100.0, 1.6), kin_m(1000.0, 100.0, 1.6, &hb, &hc, &turn);
   const ForwardDriveCost fwd(1e4), fwd_m(1e4, &ha);
   const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}});
   ctx.clearance = &field;
   const auto circles = Footprint::Hunter2().CoveringCircles(3);
   const ObstacleCost obs(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05),
       obs_m(&ctx, circles, 50.0, 0.1, 0.5, 0.6, 0.05, &hb);
+  const SegmentObstacleCost seg(&ctx, circles, 1, 50.0, 0.1, 0.5, 0.6, 0.05),
+      seg_m(&ctx, circles, 1, 50.0, 0.1, 0.5, 0.6, 0.05, &turn);
   std::vector<double> a = RandomPose(), b = NextPose(a, 0.4), c = NextPose(b, 0.4), dt1 = RandomDt(), dt2 = RandomDt();
   std::uniform_int_distribution<int> which(0, 5);
   for (int i = 0; i < 500; ++i) {
@@ -401,6 +412,7 @@ TEST_F(CostTermsTest, HeadingAndMotionMemosChangeNothing) {
       same(kin, kin_m, {b, c});
       same(fwd, fwd_m, {a, b});
       same(obs, obs_m, {b});
+      same(seg, seg_m, {b, c});
     }
   }
 }
