@@ -59,11 +59,13 @@ struct ClearanceMemo {
   bool has_gradient = false;
   std::uint64_t generation = 0;  // 0: empty
 
-  /// A lower bound of F(px, py); -infinity when nothing valid is remembered.
-  double LowerBound(double px, double py, std::uint64_t current) const {
-    if (generation != current) return -std::numeric_limits<double>::infinity();
+  /// True when the remembered value proves F(px, py) > above, i.e. value - |p - q| > above
+  /// (compared squared: no square root on the path every evaluation takes).
+  bool Proves(double px, double py, double above, std::uint64_t current) const {
+    if (generation != current) return false;
+    const double slack = value - above;
     const double dx = px - x, dy = py - y;
-    return value - std::sqrt(dx * dx + dy * dy);
+    return slack > 0.0 && dx * dx + dy * dy < slack * slack;
   }
   void Store(double px, double py, double v, std::uint64_t current) {
     x = px;
@@ -581,15 +583,11 @@ class ObstacleCost final : public CompactCost {
     bool clear = true;
     for (std::size_t k = 0; k < nc && clear; ++k) {
       const double o = circles_[k].center_m.x();
-      clear = memo_[1 + k].LowerBound(s[0] + o * c, s[1] + o * sn, gen) - circles_[k].radius_m > clear_above;
+      clear = memo_[1 + k].Proves(s[0] + o * c, s[1] + o * sn, clear_above + circles_[k].radius_m, gen);
     }
-    if (!clear) {
-      double centre = memo_[0].LowerBound(s[0], s[1], gen);
-      if (centre - reach_ <= clear_above) {
-        centre = memo_[0].Query(field, s[0], s[1], nullptr, gen);
-      }
-      clear = centre - reach_ > clear_above;
-    }
+    if (!clear)
+      clear = memo_[0].Proves(s[0], s[1], clear_above + reach_, gen) ||
+              memo_[0].Query(field, s[0], s[1], nullptr, gen) - reach_ > clear_above;
     if (clear) {
       std::fill(r, r + nc, 0.0);
       if (need_grad) std::fill(j[0], j[0] + 3 * nc, 0.0);
@@ -602,7 +600,7 @@ class ObstacleCost final : public CompactCost {
       const double px = s[0] + o * c, py = s[1] + o * sn;
       double* row = need_grad ? j[0] + 3 * k : nullptr;
       ClearanceMemo& memo = memo_[1 + k];
-      if (memo.LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
+      if (memo.Proves(px, py, clear_above + circles_[k].radius_m, gen)) {
         r[k] = 0.0;  // both hinges inactive
         if (row) std::fill(row, row + 3, 0.0);
         continue;
@@ -672,15 +670,11 @@ class SegmentObstacleCost final : public CompactCost {
       bool clear = true;
       for (std::size_t k = 0; k < nc && clear; ++k) {
         const double o = circles_[k].center_m.x();
-        clear = memo[1 + k].LowerBound(x + o * c, y + o * sn, gen) - circles_[k].radius_m > clear_above;
+        clear = memo[1 + k].Proves(x + o * c, y + o * sn, clear_above + circles_[k].radius_m, gen);
       }
-      if (!clear) {
-        double centre = memo[0].LowerBound(x, y, gen);
-        if (centre - reach_ <= clear_above) {
-          centre = memo[0].Query(field, x, y, nullptr, gen);
-        }
-        clear = centre - reach_ > clear_above;
-      }
+      if (!clear)
+        clear = memo[0].Proves(x, y, clear_above + reach_, gen) ||
+                memo[0].Query(field, x, y, nullptr, gen) - reach_ > clear_above;
       if (clear) {
         zero_rows(static_cast<std::size_t>(i) * nc, nc);
         continue;
@@ -689,7 +683,7 @@ class SegmentObstacleCost final : public CompactCost {
         const double o = circles_[k].center_m.x();
         const double px = x + o * c, py = y + o * sn;
         const std::size_t row = static_cast<std::size_t>(i) * nc + k;
-        if (memo[1 + k].LowerBound(px, py, gen) - circles_[k].radius_m > clear_above) {
+        if (memo[1 + k].Proves(px, py, clear_above + circles_[k].radius_m, gen)) {
           zero_rows(row, 1);  // both hinges inactive
           continue;
         }
