@@ -157,64 +157,10 @@ inline void CosSin(double theta, HeadingMemo* memo, double* c, double* s) {
   *s = memo->s;
 }
 
-inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, double dt, HeadingMemo* heading_a = nullptr) {
-  SegmentMotion m;
-  const double dx = b[0] - a[0], dy = b[1] - a[1];
-  double ca, sa;
-  CosSin(a[2], heading_a, &ca, &sa);
-  m.dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
-  m.u = dx * ca + dy * sa;
-  const double den = std::sqrt(m.u * m.u + kSignScale * kSignScale);
-  const double s = m.u / den;
-  const double ds_du = kSignScale * kSignScale / (den * den * den);
-  m.v = s * m.dist / dt;
-  const double inv_dt = 1.0 / dt;
-  const double k = ds_du * m.dist * inv_dt;  // d v / d u
-  const double ks = s * inv_dt / m.dist;     // d v / d dx = k * ca + ks * dx
-  m.dv[0] = -k * ca - ks * dx;
-  m.dv[1] = -k * sa - ks * dy;
-  m.dv[2] = k * (-dx * sa + dy * ca);
-  m.dv[3] = k * ca + ks * dx;
-  m.dv[4] = k * sa + ks * dy;
-  m.dv[5] = 0.0;
-  m.dv[6] = -m.v * inv_dt;
-  const double dtheta = AngleDiff(b[2], a[2]);
-  m.omega = dtheta * inv_dt;
-  m.domega[2] = -inv_dt;
-  m.domega[5] = inv_dt;
-  m.domega[6] = -m.omega * inv_dt;
-  return m;
-}
-
-/// The motion of one segment for the last (pose a, pose b, dt) it was asked for: the velocity,
-/// acceleration and boundary-acceleration terms of one evaluation share it (a pure memo keyed by
-/// the values, so the results do not change). Not thread-safe, as HeadingMemo.
-struct MotionMemo {
-  double key[7] = {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, 0, 0, 0};  // NaN never matches
-  SegmentMotion motion;
-  HeadingMemo* heading_a = nullptr;  // the memo of pose a's heading, if any
-};
-
-/// ComputeSegmentMotion through `memo` when there is one, else into `local`.
-inline const SegmentMotion& MotionOf(const double* a, const double* b, double dt, MotionMemo* memo,
-                                     SegmentMotion* local) {
-  if (!memo) {
-    *local = ComputeSegmentMotion(a, b, dt);
-    return *local;
-  }
-  const double key[7] = {a[0], a[1], a[2], b[0], b[1], b[2], dt};
-  bool same = true;
-  for (int k = 0; k < 7 && same; ++k) same = memo->key[k] == key[k];
-  if (!same) {
-    memo->motion = ComputeSegmentMotion(a, b, dt, memo->heading_a);
-    std::copy(key, key + 7, memo->key);
-  }
-  return memo->motion;
-}
-
 /// The heading change Δθ = AngleDiff(θ_b, θ_a) of a segment and sin, cos of Δθ / 2, for the last
-/// (θ_a, θ_b) asked for: the kinematics and segment-obstacle terms share it, and a point Ceres
-/// evaluates again finds it (a pure memo keyed by the values). Not thread-safe, as HeadingMemo.
+/// (θ_a, θ_b) asked for: the motion, kinematics and segment-obstacle terms share it, and a point
+/// Ceres evaluates again finds it (a pure memo keyed by the values). Not thread-safe, as
+/// HeadingMemo.
 struct TurnMemo {
   double theta_a = std::numeric_limits<double>::quiet_NaN();  // NaN never matches
   double theta_b = 0.0;
@@ -235,6 +181,64 @@ inline const TurnMemo& TurnOf(double theta_a, double theta_b, TurnMemo* memo, Tu
     t->cos_half = std::cos(half);
   }
   return *t;
+}
+
+inline SegmentMotion ComputeSegmentMotion(const double* a, const double* b, double dt, HeadingMemo* heading_a = nullptr,
+                                          TurnMemo* turn = nullptr) {
+  SegmentMotion m;
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  double ca, sa;
+  CosSin(a[2], heading_a, &ca, &sa);
+  m.dist = std::sqrt(dx * dx + dy * dy + kDistanceEpsilon * kDistanceEpsilon);
+  m.u = dx * ca + dy * sa;
+  const double den = std::sqrt(m.u * m.u + kSignScale * kSignScale);
+  const double s = m.u / den;
+  const double ds_du = kSignScale * kSignScale / (den * den * den);
+  m.v = s * m.dist / dt;
+  const double inv_dt = 1.0 / dt;
+  const double k = ds_du * m.dist * inv_dt;  // d v / d u
+  const double ks = s * inv_dt / m.dist;     // d v / d dx = k * ca + ks * dx
+  m.dv[0] = -k * ca - ks * dx;
+  m.dv[1] = -k * sa - ks * dy;
+  m.dv[2] = k * (-dx * sa + dy * ca);
+  m.dv[3] = k * ca + ks * dx;
+  m.dv[4] = k * sa + ks * dy;
+  m.dv[5] = 0.0;
+  m.dv[6] = -m.v * inv_dt;
+  TurnMemo local;
+  const double dtheta = TurnOf(a[2], b[2], turn, &local).dtheta;
+  m.omega = dtheta * inv_dt;
+  m.domega[2] = -inv_dt;
+  m.domega[5] = inv_dt;
+  m.domega[6] = -m.omega * inv_dt;
+  return m;
+}
+
+/// The motion of one segment for the last (pose a, pose b, dt) it was asked for: the velocity,
+/// acceleration and boundary-acceleration terms of one evaluation share it (a pure memo keyed by
+/// the values, so the results do not change). Not thread-safe, as HeadingMemo.
+struct MotionMemo {
+  double key[7] = {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, 0, 0, 0};  // NaN never matches
+  SegmentMotion motion;
+  HeadingMemo* heading_a = nullptr;  // the memo of pose a's heading, if any
+  TurnMemo* turn = nullptr;          // the memo of the segment's turn, if any
+};
+
+/// ComputeSegmentMotion through `memo` when there is one, else into `local`.
+inline const SegmentMotion& MotionOf(const double* a, const double* b, double dt, MotionMemo* memo,
+                                     SegmentMotion* local) {
+  if (!memo) {
+    *local = ComputeSegmentMotion(a, b, dt);
+    return *local;
+  }
+  const double key[7] = {a[0], a[1], a[2], b[0], b[1], b[2], dt};
+  bool same = true;
+  for (int k = 0; k < 7 && same; ++k) same = memo->key[k] == key[k];
+  if (!same) {
+    memo->motion = ComputeSegmentMotion(a, b, dt, memo->heading_a, memo->turn);
+    std::copy(key, key + 7, memo->key);
+  }
+  return memo->motion;
 }
 
 /// Time optimality: r = sqrt(w) * Delta T. Block: dt.

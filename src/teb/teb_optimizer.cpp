@@ -110,7 +110,10 @@ struct TebOptimizer::Impl {
     heading_memo.resize(static_cast<std::size_t>(o.max_samples) + 1);
     motion_memo.resize(static_cast<std::size_t>(o.max_samples));
     turn_memo.resize(static_cast<std::size_t>(o.max_samples));
-    for (std::size_t i = 0; i < motion_memo.size(); ++i) motion_memo[i].heading_a = &heading_memo[i];
+    for (std::size_t i = 0; i < motion_memo.size(); ++i) {
+      motion_memo[i].heading_a = &heading_memo[i];
+      motion_memo[i].turn = &turn_memo[i];
+    }
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     ApplyLinearSolver(o.linear_solver, &solver_options);

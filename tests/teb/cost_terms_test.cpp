@@ -374,6 +374,7 @@ TEST_F(CostTermsTest, HeadingAndMotionMemosChangeNothing) {
   TurnMemo turn;
   m1.heading_a = &ha;
   m2.heading_a = &hb;
+  m2.turn = &turn;  // segment (b, c), shared with the kinematics term below
   const VelocityCost vel(2.0, 1.0, 0.8, 1.5, 0.3, 0.05), vel_m(2.0, 1.0, 0.8, 1.5, 0.3, 0.05, &m1);
   const AccelerationCost acc(1.0, 1.0, 1.0, 0.5, 0.05), acc_m(1.0, 1.0, 1.0, 0.5, 0.05, &m1, &m2);
   const BoundaryAccelerationCost bnd(true, &ctx, 1.0, 1.0, 1.0, 0.5, 0.05),
