@@ -101,13 +101,18 @@ struct RunRecord {
 RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_options, const SimOptions& sim);
 
 /// The paper's baseline "TEB" from RTEB's options: the same planner without RTEB's additions —
-/// the recovery, the goal aligner and the band's extended collision look-ahead (plain TEB
-/// checks only the first poses / lookahead_m; stopping it for an obstacle 10 m on would handicap
-/// it, as nothing re-plans it).
+/// the recovery and the goal aligner — and with TEB's own feasibility check: the footprint of
+/// the first poses / lookahead_m against the map, nothing else (teb_local_planner's
+/// isTrajectoryFeasible checks collisions only). RTEB's check also rejects bands that break the
+/// turning radius or the speed limits, and looks 10 m ahead for collisions, because a rejected
+/// band is what starts its recovery; plain TEB has no recovery, and stopping it for those
+/// reasons would only handicap it.
 inline PlannerOptions TebBaselineOptions(PlannerOptions o) {
   o.recovery_enabled = false;
   o.goal_aligner.enabled = false;
   o.teb.feasibility.collision_lookahead_m = 0.0;
+  o.teb.feasibility.check_turning_radius = false;
+  o.teb.feasibility.velocity_tolerance = 1e6;  // the command is clamped to the limits anyway
   return o;
 }
 
