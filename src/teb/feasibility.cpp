@@ -21,6 +21,19 @@ FeasibilityReport Fail(FeasibilityStatus status, int segment, const std::string&
   return r;
 }
 
+// The index of the last pose when poses 0..last are extended, one segment at a time, until they
+// cover `length_m` of band length (or the band ends); `last` itself when length_m <= 0.
+int ExtendToLength(const TimedElasticBand& band, int last, double length_m) {
+  if (length_m <= 0.0) return last;
+  double length = 0.0;
+  for (int i = 0; i < last; ++i) length += band.SegmentLength(i);
+  while (last < band.PoseCount() - 1 && length < length_m) {
+    length += band.SegmentLength(last);
+    ++last;
+  }
+  return last;
+}
+
 // Empty when the footprint is free at poses interpolated along segment i (from a to b, turning
 // by dtheta); otherwise where it collides.
 std::string SegmentCollision(const TimedElasticBand& band, const OccupancyGrid& grid, const TebOptions& o, int i,
@@ -61,26 +74,10 @@ FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const Occupancy
       return Fail(FeasibilityStatus::kNonPositiveTime, i, "time interval " + std::to_string(i) + " is <= 0", report);
   }
 
-  // The checked part: poses 0..last.
-  int last = std::min(band.PoseCount() - 1, f.check_poses - 1);
-  if (f.lookahead_m > 0.0) {
-    double length = 0.0;
-    for (int i = 0; i < last; ++i) length += band.SegmentLength(i);
-    while (last < band.PoseCount() - 1 && length < f.lookahead_m) {
-      length += band.SegmentLength(last);
-      ++last;
-    }
-  }
-  // Beyond it, up to collision_lookahead_m, poses 0..last_collision are collision-checked only.
-  int last_collision = last;
-  if (f.collision_lookahead_m > 0.0) {
-    double length = 0.0;
-    for (int i = 0; i < last_collision; ++i) length += band.SegmentLength(i);
-    while (last_collision < band.PoseCount() - 1 && length < f.collision_lookahead_m) {
-      length += band.SegmentLength(last_collision);
-      ++last_collision;
-    }
-  }
+  // The checked part: poses 0..last; beyond it, up to collision_lookahead_m, poses
+  // 0..last_collision are collision-checked only.
+  const int last = ExtendToLength(band, std::min(band.PoseCount() - 1, f.check_poses - 1), f.lookahead_m);
+  const int last_collision = ExtendToLength(band, last, f.collision_lookahead_m);
   report.checked_poses = last_collision + 1;
 
   const AckermannModel& m = o.model;
