@@ -316,10 +316,8 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   if (!have_goal) {
     double max_length = options.local_goal_max_distance_m;
     if (goal_backoff_m > 0.0) {
-      const long farthest = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free);
       double length = 0.0;
-      for (long i = 1; i <= farthest; ++i)
-        length += Distance(path[static_cast<std::size_t>(i - 1)], path[static_cast<std::size_t>(i)]);
+      const long farthest = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free, &length);
       if (farthest >= 0 && length - goal_backoff_m >= options.local_goal_backoff_m) {
         max_length = length - goal_backoff_m;
         d.local_goal_backoff_m = goal_backoff_m;

@@ -95,10 +95,11 @@ class RouteFollower {
 /// `path` (walking from its start) that lies inside the local map — at least `margin_m` from
 /// its edge — and where `is_free(pose)` holds, stopping at `max_length_m` of path length.
 /// Returns -1 when no pose qualifies. The scan stops at the first pose that leaves the window,
-/// so a path that leaves and re-enters the window is cut where it first leaves.
+/// so a path that leaves and re-enters the window is cut where it first leaves. When
+/// `best_length_m` is given, it receives the path length from the start to the chosen pose.
 template <typename IsFree>
 long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, double margin_m, double max_length_m,
-                     const IsFree& is_free) {
+                     const IsFree& is_free, double* best_length_m = nullptr) {
   long best = -1;
   double length = 0.0;
   const double margin_cells = margin_m / local_map.resolution();
@@ -109,7 +110,10 @@ long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, dou
     if (g.x() < margin_cells || g.y() < margin_cells || g.x() > local_map.width() - margin_cells ||
         g.y() > local_map.height() - margin_cells)
       break;
-    if (is_free(path[i])) best = static_cast<long>(i);
+    if (is_free(path[i])) {
+      best = static_cast<long>(i);
+      if (best_length_m) *best_length_m = length;
+    }
   }
   return best;
 }
