@@ -110,12 +110,12 @@ struct Ray {
   std::vector<RaySample> samples;
 };
 
-struct ShotSegment {
-  double curvature;
-  double length;
-};
-
 using Clock = std::chrono::steady_clock;
+
+// `length_m` rounded to a whole number (>= 1) of map cells of `resolution_m`.
+double SnapToResolution(double length_m, double resolution_m) {
+  return std::max(1.0, std::round(length_m / resolution_m)) * resolution_m;
+}
 
 }  // namespace
 
@@ -444,7 +444,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
 
   const double step = std::min(o.collision_step_m, 0.5 * bounds.resolution_m);
   s.PrepareRays(step);
-  s.bin_m = std::max(1.0, std::round(o.xy_bin_m / bounds.resolution_m)) * bounds.resolution_m;
+  s.bin_m = SnapToResolution(o.xy_bin_m, bounds.resolution_m);
   s.heading_bin_rad = kTwoPi / o.heading_bins;
   s.start_shot_tried = false;
   if (o.heuristic != HybridAStarHeuristic::kPaper && o.analytic_shot_interval > 0) {
@@ -473,8 +473,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     if (!std::isfinite(s.obstacle.Lookup(start.x(), start.y())))
       return fail(HybridAStarStatus::kNoPath, "the goal cannot be reached: obstacles separate it from the start");
   } else if (o.heuristic == HybridAStarHeuristic::kObstacleAware) {
-    const double cell = std::max(1.0, std::round(o.heuristic_cell_m / bounds.resolution_m)) * bounds.resolution_m;
-    s.obstacle.Build(checker, bounds, cell, goal);
+    s.obstacle.Build(checker, bounds, SnapToResolution(o.heuristic_cell_m, bounds.resolution_m), goal);
     if (!std::isfinite(s.obstacle.Distance(start.x(), start.y())))
       return fail(HybridAStarStatus::kNoPath, "the goal cannot be reached: obstacles separate it from the start");
   }
@@ -635,11 +634,8 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     }
   }
 
-  if (found >= 0) {
-    const HybridAStarStatistics search = stats;  // Finish fills the path's figures
-    result.statistics = search;
-    s.Finish(found, found_by_shot ? &shot : nullptr, s.start, &result);
-  }
+  result.statistics = stats;  // Finish adds the path's figures
+  if (found >= 0) s.Finish(found, found_by_shot ? &shot : nullptr, s.start, &result);
   if (o.record_search_tree) {
     for (const Node& n : s.nodes) {
       if (n.parent < 0) continue;
@@ -649,10 +645,6 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     }
   }
   if (result.status == HybridAStarStatus::kBudgetExhausted) s.resumable = true;
-  if (found < 0) {
-    const HybridAStarStatistics search = stats;
-    result.statistics = search;
-  }
   result.statistics.collision_checks = s.checks;
   result.statistics.planning_time_s = elapsed();
 }
