@@ -71,6 +71,7 @@ teb:
   inflation_dist_m: 0.6
   obstacle_samples_per_segment: 1
   check_feasibility: true
+  retime_speed_violations: true
   feasibility:
     check_poses: 5
     lookahead_m: 3

@@ -255,6 +255,7 @@ void VisitTeb(V& v, O& o) {
   v("inflation_dist_m", o.inflation_dist_m);
   v("obstacle_samples_per_segment", o.obstacle_samples_per_segment);
   v("check_feasibility", o.check_feasibility);
+  v("retime_speed_violations", o.retime_speed_violations);
   v.Section("feasibility", [&](auto& s) { VisitFeasibility(s, o.feasibility); });
 }
 

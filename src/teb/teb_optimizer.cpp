@@ -70,6 +70,7 @@ std::string TebSummary::BriefReport() const {
      << solve_time_ms << ", check " << feasibility_time_ms << "), feasibility " << ToString(feasibility.status);
   if (!feasibility.feasible() && feasibility.status != FeasibilityStatus::kNotChecked)
     os << " (" << feasibility.why << ")";
+  if (retimed_segments > 0) os << ", " << retimed_segments << " segments slowed to the speed limits";
   return os.str();
 }
 
@@ -435,6 +436,10 @@ TebSummary TebOptimizer::Optimize(const TebRequest& request) {
   if (o.check_feasibility) {
     const Clock::time_point t = Clock::now();
     summary.feasibility = CheckFeasibility(band, *request.grid, o);
+    if (summary.feasibility.status == FeasibilityStatus::kVelocityLimit && o.retime_speed_violations) {
+      summary.retimed_segments = band.LimitSegmentSpeeds(o.model.max_speed_mps, o.model.max_reverse_speed_mps);
+      if (summary.retimed_segments > 0) summary.feasibility = CheckFeasibility(band, *request.grid, o);
+    }
     summary.feasibility_time_ms = MsSince(t);
     summary.status = summary.feasibility.feasible() ? TebStatus::kFeasible : TebStatus::kInfeasible;
     summary.message = summary.feasibility.feasible() ? std::string() : summary.feasibility.why;

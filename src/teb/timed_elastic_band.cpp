@@ -205,6 +205,18 @@ double TimedElasticBand::SegmentSpeed(int i) const {
   return along >= 0.0 ? speed : -speed;
 }
 
+int TimedElasticBand::LimitSegmentSpeeds(double max_forward_mps, double max_reverse_mps) {
+  int lengthened = 0;
+  for (int i = 0; i < SegmentCount(); ++i) {
+    const double v = SegmentSpeed(i);
+    const double limit = v >= 0.0 ? max_forward_mps : max_reverse_mps;
+    if (!(limit > 0.0) || std::abs(v) <= limit) continue;
+    set_dt(i, SegmentLength(i) / limit);
+    ++lengthened;
+  }
+  return lengthened;
+}
+
 double TimedElasticBand::SegmentAngularSpeed(int i) const {
   const PoseState& a = poses_[static_cast<std::size_t>(i)];
   const PoseState& b = poses_[static_cast<std::size_t>(i) + 1];

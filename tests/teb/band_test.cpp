@@ -3,6 +3,7 @@
 #include "rteb/teb/timed_elastic_band.hpp"
 
 #include <cmath>
+#include <vector>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -108,6 +109,38 @@ TEST(TimedElasticBand, TurningRadiusOfAnArc) {
   ASSERT_EQ(traj.size(), static_cast<std::size_t>(band.PoseCount()));
   EXPECT_NEAR(traj.Duration(), band.TotalTime(), 1e-12);
   EXPECT_NEAR(traj.points[0].v_mps, band.SegmentSpeed(0), 1e-12);
+}
+
+TEST(TimedElasticBand, LimitSegmentSpeedsSlowsOnlyTooFastSegmentsAndKeepsThePoses) {
+  TebOptions o;
+  TimedElasticBand band;
+  band.InitStraightLine(Pose2(0, 0, 0), Pose2(4, 0, 0), o);
+  ASSERT_GE(band.SegmentCount(), 4);
+  // Segment 1 reverses; segments 0 and 1 are too fast, the others are slow enough.
+  band.set_pose(2, Pose2(band.pose(0).x() - 0.5, 0.0, 0.0));
+  band.set_pose(1, Pose2(band.pose(0).x() + 0.6, 0.0, 0.0));
+  band.set_dt(0, 0.2);  // 3.0 m/s forwards
+  band.set_dt(1, 0.4);  // 2.75 m/s backwards
+  for (int i = 2; i < band.SegmentCount(); ++i) band.set_dt(i, band.SegmentLength(i) / 0.5);
+  std::vector<Pose2> before;
+  for (int i = 0; i < band.PoseCount(); ++i) before.push_back(band.pose(i));
+  std::vector<double> dts;
+  for (int i = 0; i < band.SegmentCount(); ++i) dts.push_back(band.dt(i));
+
+  EXPECT_EQ(band.LimitSegmentSpeeds(1.5, 1.0), 2);
+  EXPECT_NEAR(band.SegmentSpeed(0), 1.5, 1e-12);
+  EXPECT_NEAR(band.SegmentSpeed(1), -1.0, 1e-12);
+  for (int i = 2; i < band.SegmentCount(); ++i) EXPECT_EQ(band.dt(i), dts[static_cast<std::size_t>(i)]) << i;
+  for (int i = 0; i < band.PoseCount(); ++i) {
+    EXPECT_EQ(band.pose(i).x(), before[static_cast<std::size_t>(i)].x()) << i;
+    EXPECT_EQ(band.pose(i).y(), before[static_cast<std::size_t>(i)].y()) << i;
+    EXPECT_EQ(band.pose(i).theta(), before[static_cast<std::size_t>(i)].theta()) << i;
+  }
+  // Within the limits now: nothing more to do. A forbidden gear (limit 0) is left alone.
+  EXPECT_EQ(band.LimitSegmentSpeeds(1.5, 1.0), 0);
+  band.set_dt(1, 0.1);
+  EXPECT_EQ(band.LimitSegmentSpeeds(1.5, 0.0), 0);
+  EXPECT_EQ(band.dt(1), 0.1);
 }
 
 TEST(TimedElasticBand, InitFromPathRejectsBadPaths) {

@@ -71,6 +71,39 @@ TEST(TebOptimizer, StraightLineIsNearTimeOptimal) {
   EXPECT_NEAR(t, t_opt, 0.05 * t_opt);
 }
 
+// Without its speed term the band drives as fast as the time term wants, far above the limit:
+// the check fails on the speed, and the retiming (on by default) slows the band down to the
+// limits without moving a pose, after which the same band is feasible.
+TEST(TebOptimizer, TooFastBandIsRetimedToTheSpeedLimits) {
+  const OccupancyGrid grid = FreeGrid();
+  const DiscField field({});
+  TebOptions o;
+  o.weight_max_velocity = 0.0;
+  o.retime_speed_violations = false;
+  TebOptimizer plain(o);
+  const TebSummary s0 = plain.Optimize(Request(Pose2(0, 0, 0), Pose2(10, 0, 0), field, grid));
+  ASSERT_EQ(s0.status, TebStatus::kInfeasible) << s0.BriefReport();
+  EXPECT_EQ(s0.feasibility.status, FeasibilityStatus::kVelocityLimit) << s0.BriefReport();
+  EXPECT_EQ(s0.retimed_segments, 0);
+
+  o.retime_speed_violations = true;
+  TebOptimizer retimed(o);
+  const TebSummary s1 = retimed.Optimize(Request(Pose2(0, 0, 0), Pose2(10, 0, 0), field, grid));
+  ASSERT_EQ(s1.status, TebStatus::kFeasible) << s1.BriefReport();
+  EXPECT_GT(s1.retimed_segments, 0);
+  const TimedElasticBand& a = plain.band();
+  const TimedElasticBand& b = retimed.band();
+  ASSERT_EQ(a.PoseCount(), b.PoseCount());
+  const double v_max = o.model.max_speed_mps;
+  for (int i = 0; i < b.SegmentCount(); ++i) {
+    EXPECT_LE(std::abs(b.SegmentSpeed(i)), v_max * (1.0 + 1e-12)) << i;
+    EXPECT_EQ(b.pose(i).x(), a.pose(i).x()) << i;
+    EXPECT_EQ(b.pose(i).y(), a.pose(i).y()) << i;
+  }
+  EXPECT_GT(b.TotalTime(), a.TotalTime());
+  EXPECT_NE(s1.BriefReport().find("slowed to the speed limits"), std::string::npos) << s1.BriefReport();
+}
+
 // The smallest turning radius over the band's segments, relative to rho_min.
 double MinRadiusRatio(const TimedElasticBand& band, double rho_min) {
   double worst = std::numeric_limits<double>::infinity();

@@ -113,6 +113,7 @@ inline PlannerOptions TebBaselineOptions(PlannerOptions o) {
   o.teb.feasibility.collision_lookahead_m = 0.0;
   o.teb.feasibility.check_turning_radius = false;
   o.teb.feasibility.velocity_tolerance = 1e6;  // the command is clamped to the limits anyway
+  o.teb.retime_speed_violations = false;     // never triggered with that tolerance; TEB has none
   return o;
 }
 

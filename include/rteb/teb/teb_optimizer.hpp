@@ -106,6 +106,9 @@ struct TebSummary {
   double total_time_ms = 0.0;
   /// The feasibility verdict (kNotChecked when the check is off or nothing was optimised).
   FeasibilityReport feasibility;
+  /// Segments slowed down to the speed limits after a failed speed check
+  /// (TebOptions::retime_speed_violations); 0 when the band was not retimed.
+  int retimed_segments = 0;
 
   /// True for kFeasible and kOptimized: the band may be followed.
   bool IsSolutionUsable() const { return status == TebStatus::kFeasible || status == TebStatus::kOptimized; }

@@ -211,6 +211,13 @@ struct TebOptions {
   // ---- Feasibility ----
   /// Run the feasibility check after optimising and put its verdict into the summary.
   bool check_feasibility = true;
+  /// When the check fails because a segment is too fast, slow the band's too-fast segments
+  /// down to the speed limits (TimedElasticBand::LimitSegmentSpeeds: longer time intervals, the
+  /// same poses) and check again. The speed limit is a soft constraint of the optimisation and can
+  /// be overshot where stronger terms pull (a band optimised from a reversing recovery path
+  /// overshot the 1.0 m/s reverse limit by 20-30 %), while a too-fast segment is the one
+  /// violation that time alone repairs. Not part of TEB; false gives TEB's verdict.
+  bool retime_speed_violations = true;
   /// How the band is judged.
   FeasibilityOptions feasibility;
 

@@ -113,6 +113,13 @@ class RTEB_TEB_EXPORT TimedElasticBand {
   /// headings, |d| / (2 |sin(Delta theta / 2)|), metres; +infinity for a straight segment.
   double SegmentTurningRadius(int i) const;
 
+  /// Slows every segment that drives faster than its limit (`max_forward_mps` forwards,
+  /// `max_reverse_mps` backwards) down to that limit by lengthening its time interval; the poses
+  /// are not moved, so the path and every turning radius stay as they are. A limit <= 0 leaves
+  /// that direction alone (a forbidden gear is not fixed by driving slower). Returns the number of
+  /// segments lengthened.
+  int LimitSegmentSpeeds(double max_forward_mps, double max_reverse_mps);
+
   /// The band as a timed trajectory: point i carries pose i, the time since the start, and the
   /// signed speed and yaw rate of segment i (the last point: `goal_v_mps`, `goal_omega_radps`).
   Trajectory ToTrajectory(double goal_v_mps = 0.0, double goal_omega_radps = 0.0) const;
