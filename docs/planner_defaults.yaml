@@ -23,6 +23,7 @@ recovery_resume_start_m: 0.1
 recovery_resume_heading_rad: 0.1
 recovery_resume_goal_m: 0.5
 brake_factor: 2
+aligning_max_speed_mps: 0.5
 stall_speed_mps: 0.02
 stall_cycles: 10
 distance_map:

@@ -349,6 +349,7 @@ void VisitPlanner(V& v, O& o) {
   v("recovery_resume_heading_rad", o.recovery_resume_heading_rad);
   v("recovery_resume_goal_m", o.recovery_resume_goal_m);
   v("brake_factor", o.brake_factor);
+  v("aligning_max_speed_mps", o.aligning_max_speed_mps);
   v("stall_speed_mps", o.stall_speed_mps);
   v("stall_cycles", o.stall_cycles);
   v.Section("distance_map", [&](auto& s) { VisitDistanceMap(s, o.distance_map); });

@@ -1,5 +1,6 @@
 #include "rteb/planner/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -69,6 +70,7 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!non_negative(stall_speed_mps)) return fail("stall_speed_mps", "must be finite and >= 0");
   if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
   if (!non_negative(brake_factor)) return fail("brake_factor", "must be finite and >= 0");
+  if (!non_negative(aligning_max_speed_mps)) return fail("aligning_max_speed_mps", "must be finite and >= 0");
   if (!(std::isfinite(recovery_curvature_share) && recovery_curvature_share > 0.0 && recovery_curvature_share <= 1.0))
     return fail("recovery_curvature_share", "must be in (0, 1]");
   return true;
@@ -143,9 +145,14 @@ struct Planner::Impl {
                   needed, state.v_mps, limit);
     return buf;
   }
-  // Takes the command and the trajectory from the band, and counts stalled cycles.
+  // The command speed cap of this cycle (aligning_max_speed_mps while aligning), 0 = none.
+  double speed_cap_mps = 0.0;
+  // Takes the command (capped at speed_cap_mps) and the trajectory from the band, and counts
+  // stalled cycles.
   void FollowBand(PlanResult* r) {
     r->command = ToDriveCommand(teb.Command());
+    if (speed_cap_mps > 0.0)
+      r->command.speed_mps = std::clamp(r->command.speed_mps, -speed_cap_mps, speed_cap_mps);
     r->trajectory = teb.band().ToTrajectory();
     stalled_cycles = std::abs(r->command.speed_mps) < options.stall_speed_mps ? stalled_cycles + 1 : 0;
   }
@@ -291,6 +298,7 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   const CollisionPolicy policy = options.teb.feasibility.collision_policy;
   const GoalAligner::Decision decision = aligner.Update(state.pose, final_goal);
   d.aligner_phase = decision.phase;
+  speed_cap_mps = decision.phase != GoalAligner::Phase::kInactive ? options.aligning_max_speed_mps : 0.0;
   // A local goal must be free for the band's exact check and for the recovery's conservative
   // circle check, or a recovery towards it could never succeed.
   const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);

@@ -1,5 +1,6 @@
 #include "rteb/planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -23,6 +24,7 @@ struct ClosedLoop {
   bool collided = false;
   PlanResult last;
   std::vector<Pose2> local_goals;
+  double max_aligning_speed_mps = 0.0;  // largest |commanded speed| while the aligner was active
 
   ClosedLoop(const PlannerOptions& options, const Pose2& start, const std::vector<Pose2>& waypoints)
       : planner(options) {
@@ -39,6 +41,8 @@ struct ClosedLoop {
       if (last.status == PlanStatus::kGoalReached) return true;
       if (last.diagnostics.recovery_ran) ++recoveries;
       if (last.command.stop) ++stops;
+      if (last.diagnostics.aligner_phase != GoalAligner::Phase::kInactive && !last.command.stop)
+        max_aligning_speed_mps = std::max(max_aligning_speed_mps, std::abs(last.command.speed_mps));
       if (local_goals.empty() || Distance(local_goals.back(), last.diagnostics.local_goal) > 1e-6)
         local_goals.push_back(last.diagnostics.local_goal);
       const double v = last.command.stop ? 0.0 : last.command.speed_mps;
@@ -265,6 +269,8 @@ TEST(Planner, ParallelParkingWithTheGoalAligner) {
   }
   EXPECT_TRUE(saw_intermediate);
   EXPECT_TRUE(goal_after);
+  EXPECT_GT(loop.max_aligning_speed_mps, 0.0);
+  EXPECT_LE(loop.max_aligning_speed_mps, ParkingOptions(true).aligning_max_speed_mps + 1e-12);
 
   // Without the aligner: recorded for comparison (docs/planner.md), not asserted.
   ClosedLoop plain(ParkingOptions(false), world.start, world.route);
@@ -273,6 +279,37 @@ TEST(Planner, ParallelParkingWithTheGoalAligner) {
   RecordProperty("final_error_without_aligner_m", std::to_string(Distance(plain.state.pose, world.goal())));
   RecordProperty("final_heading_error_without_aligner_rad",
                  std::to_string(std::abs(AngleDiff(plain.state.pose.theta(), world.goal().theta()))));
+}
+
+// Within the aligner's activation distance the command is capped, however fast the band is.
+TEST(Planner, CommandSpeedIsCappedWhileAligning) {
+  const OccupancyGrid map(200, 100, 0.1);
+  RobotState state;
+  state.pose = Pose2(2, 5, 0);
+  state.v_mps = 1.4;
+  const GlobalPath path = {Pose2(2, 5, 0), Pose2(5.5, 5, 0)};  // 3.5 m: the aligner is active
+  PlannerOptions o = Deterministic();
+  o.aligning_max_speed_mps = 0.0;
+  Planner uncapped(o);
+  const PlanResult fast = uncapped.Plan(state, path, map);
+  ASSERT_NE(fast.diagnostics.aligner_phase, GoalAligner::Phase::kInactive);
+  ASSERT_FALSE(fast.command.stop) << fast.BriefReport();
+  ASSERT_GT(fast.command.speed_mps, 0.6) << fast.BriefReport();
+  o.aligning_max_speed_mps = 0.5;
+  Planner capped(o);
+  const PlanResult slow = capped.Plan(state, path, map);
+  ASSERT_FALSE(slow.command.stop) << slow.BriefReport();
+  EXPECT_DOUBLE_EQ(slow.command.speed_mps, 0.5);
+  EXPECT_DOUBLE_EQ(slow.command.steering_rad, fast.command.steering_rad);
+  // Far from the goal the cap does not apply.
+  const GlobalPath far_path = {Pose2(2, 5, 0), Pose2(19, 5, 0)};
+  const PlanResult cruise = capped.Plan(state, far_path, map);
+  EXPECT_EQ(cruise.diagnostics.aligner_phase, GoalAligner::Phase::kInactive);
+  EXPECT_GT(cruise.command.speed_mps, 0.6) << cruise.BriefReport();
+  o.aligning_max_speed_mps = -1.0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("aligning_max_speed_mps"), std::string::npos) << why;
 }
 
 TEST(Planner, BadInputIsAStatusWithAMessage) {

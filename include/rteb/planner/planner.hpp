@@ -80,6 +80,12 @@ struct PlannerOptions {
   /// recovery runs even though the band passed the feasibility check.
   double stall_speed_mps = 0.02;
   int stall_cycles = 10;
+  /// While the goal aligner hands out its poses (within goal_aligner.activation_distance_m of
+  /// the goal), the commanded speed is capped at this, m/s (0: no cap). The band still plans at
+  /// the vehicle's limits; the cap is on what the robot is told. Parking next to obstacles at
+  /// full speed leaves the robot's braking lag no room: at 1–1.5 m/s into a 4 m slot the robot
+  /// overshot the band's stop by ~0.4 m into the parked box (3 of 10 runs at 3.5 m lateral).
+  double aligning_max_speed_mps = 0.5;
 
   /// Distance map and Voronoi field. The planner's default treats unknown cells as free (an
   /// unknown environment is explored optimistically; what the sensor sees is an obstacle).
