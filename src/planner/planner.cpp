@@ -298,7 +298,10 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   const CollisionPolicy policy = options.teb.feasibility.collision_policy;
   const GoalAligner::Decision decision = aligner.Update(state.pose, final_goal);
   d.aligner_phase = decision.phase;
-  speed_cap_mps = decision.phase != GoalAligner::Phase::kInactive ? options.aligning_max_speed_mps : 0.0;
+  // (A disabled aligner still reports kFinal near the goal; plain TEB is not capped.)
+  speed_cap_mps = options.goal_aligner.enabled && decision.phase != GoalAligner::Phase::kInactive
+                      ? options.aligning_max_speed_mps
+                      : 0.0;
   // A local goal must be free for the band's exact check and for the recovery's conservative
   // circle check, or a recovery towards it could never succeed.
   const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);

@@ -306,6 +306,13 @@ TEST(Planner, CommandSpeedIsCappedWhileAligning) {
   const PlanResult cruise = capped.Plan(state, far_path, map);
   EXPECT_EQ(cruise.diagnostics.aligner_phase, GoalAligner::Phase::kInactive);
   EXPECT_GT(cruise.command.speed_mps, 0.6) << cruise.BriefReport();
+  // Nor with the aligner off (plain TEB), although the aligner then reports its final phase.
+  o.goal_aligner.enabled = false;
+  Planner no_aligner(o);
+  const PlanResult plain = no_aligner.Plan(state, path, map);
+  EXPECT_NE(plain.diagnostics.aligner_phase, GoalAligner::Phase::kInactive);
+  EXPECT_GT(plain.command.speed_mps, 0.6) << plain.BriefReport();
+  o.goal_aligner.enabled = true;
   o.aligning_max_speed_mps = -1.0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));

@@ -80,7 +80,7 @@ struct PlannerOptions {
   /// recovery runs even though the band passed the feasibility check.
   double stall_speed_mps = 0.02;
   int stall_cycles = 10;
-  /// While the goal aligner hands out its poses (within goal_aligner.activation_distance_m of
+  /// While the goal aligner (when enabled) hands out its poses (within activation_distance_m of
   /// the goal), the commanded speed is capped at this, m/s (0: no cap). The band still plans at
   /// the vehicle's limits; the cap is on what the robot is told. Parking next to obstacles at
   /// full speed leaves the robot's braking lag no room: at 1–1.5 m/s into a 4 m slot the robot
