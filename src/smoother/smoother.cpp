@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -255,6 +257,13 @@ struct SolveResult {
 // corridor zig-zag and u_turn tests fail. J, the guard and the summary use the exact hinge.
 constexpr double kCurvatureHingeMargin = 0.02;
 
+// Consecutive free points per Ceres parameter block (see si::GroupedPointCost). Measured on
+// BM_Smoother/100 against one block per point: 2 points -13 % instructions, ~-12 % time; 3 and
+// 4 points are slower than 1 (J^T J and the factor then carry the blocks' structural zeros).
+constexpr std::size_t kPointsPerBlock = 2;
+static_assert(kPointsPerBlock >= 2 && kPointsPerBlock <= si::PointGroup::kMaxPoints,
+              "a run of points must read at most two blocks and fit a PointGroup");
+
 // Solves one segment's problem from `x` (2 doubles per point, the two ends held constant) with
 // the given curvature weight; `x` receives the solution.
 SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const Smoother::Options& o,
@@ -264,26 +273,66 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   double* v = x->data();
   const bool squared = o.obstacle_term == SmootherObstacleTerm::kSquaredField;
   const double margin = kCurvatureHingeMargin * kappa_max;
-  // Every interior point's term has the same parameters, so one cost function serves all their
-  // residual blocks; it and the two end terms live on the stack, outliving the problem (declared
-  // after them), instead of one heap object per block that the problem would own and delete.
+  // Every interior point's term has the same parameters, so one PointCost serves all residual
+  // blocks; it, the two end terms and the few distinct GroupedPointCost layouts live on the stack,
+  // outliving the problem (declared after them), instead of heap objects the problem would own.
   si::PointCost point_cost(field, o.obstacle_weight, squared, o.obstacle_epsilon, curvature_weight, kappa_max,
                            o.path_weight, margin);
   si::EndHeadingCost start_heading_cost(start.points.front(), MotionHeading(start.start_pose, start.direction), true,
                                         curvature_weight, kappa_max, margin);
   si::EndHeadingCost end_heading_cost(start.points.back(), MotionHeading(start.end_pose, start.direction), false,
                                       curvature_weight, kappa_max, margin);
+  // The free points 1 .. n-2 are contiguous in x; parameter block b holds kPointsPerBlock of them
+  // (the last block the rest). The fixed ends are no parameters: the costs hold them.
+  const std::size_t m = n - 2;
+  auto block_of = [](std::size_t free_index) { return free_index / kPointsPerBlock; };
+  auto block_data = [v](std::size_t b) { return v + 2 + 2 * kPointsPerBlock * b; };
+  auto block_size = [m](std::size_t b) {
+    return 2 * static_cast<int>(std::min(kPointsPerBlock, m - kPointsPerBlock * b));
+  };
+  // The first and last parameter block that the terms of interior point i read.
+  auto blocks_of_point = [&](std::size_t i) {
+    return std::make_pair(block_of(i == 1 ? 0 : i - 2), block_of(i + 2 == n ? i - 1 : i));
+  };
+  // Interior runs of points share a few layouts, so a cost is made per distinct layout.
+  std::deque<si::GroupedPointCost> grouped_costs;  // stable addresses: the problem holds pointers
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  for (std::size_t i = 0; i < n; ++i) problem.AddParameterBlock(v + 2 * i, 2);
-  problem.SetParameterBlockConstant(v);
-  problem.SetParameterBlockConstant(v + 2 * (n - 1));
-  for (std::size_t i = 1; i + 1 < n; ++i)
-    problem.AddResidualBlock(&point_cost, nullptr, v + 2 * (i - 1), v + 2 * i, v + 2 * (i + 1));
-  if (curvature_weight > 0.0) {
-    problem.AddResidualBlock(&start_heading_cost, nullptr, v + 2);
-    problem.AddResidualBlock(&end_heading_cost, nullptr, v + 2 * (n - 2));
+  for (std::size_t b = 0; b <= block_of(m - 1); ++b) problem.AddParameterBlock(block_data(b), block_size(b));
+  // One residual block per run of consecutive interior points whose terms read the same blocks
+  // (at most kPointsPerBlock points: with 2 or more points a block, a run reads 1 or 2 blocks).
+  for (std::size_t first = 1; first + 1 < n;) {
+    const auto blocks = blocks_of_point(first);
+    std::size_t last = first;
+    while (last + 2 < n && last + 1 - first < kPointsPerBlock && blocks_of_point(last + 1) == blocks) ++last;
+    si::PointGroup group;
+    group.num_points = static_cast<int>(last - first + 1);
+    for (std::size_t i = first; i <= last; ++i) {
+      si::GroupedPoint& g = group.points[i - first];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t j = i + k - 1;  // the point; free index j - 1
+        if (j == 0 || j == n - 1) {
+          g.slots[k].fixed = j == 0 ? start.points.front() : start.points.back();
+        } else {
+          g.slots[k].block = static_cast<int>(block_of(j - 1) - blocks.first);
+          g.slots[k].offset = static_cast<int>((j - 1) % kPointsPerBlock);
+        }
+      }
+      g.start_heading = curvature_weight > 0.0 && i == 1;
+      g.end_heading = curvature_weight > 0.0 && i + 2 == n;
+    }
+    group.num_blocks = blocks.second == blocks.first ? 1 : 2;
+    group.block_sizes = {block_size(blocks.first), group.num_blocks > 1 ? block_size(blocks.second) : 0};
+    auto cost = std::find_if(grouped_costs.begin(), grouped_costs.end(),
+                             [&group](const si::GroupedPointCost& c) { return c.group() == group; });
+    if (cost == grouped_costs.end()) {
+      grouped_costs.emplace_back(point_cost, group, start_heading_cost, end_heading_cost);
+      cost = grouped_costs.end() - 1;
+    }
+    double* parameter_blocks[2] = {block_data(blocks.first), block_data(blocks.second)};
+    problem.AddResidualBlock(&*cost, nullptr, parameter_blocks, group.num_blocks);
+    first = last + 1;
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;

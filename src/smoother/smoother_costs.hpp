@@ -3,10 +3,13 @@
 // Private to rteb::smoother (and its tests): the smoother's Ceres residuals, with analytic
 // Jacobians. Each residual r is scaled so that 0.5 * r^2 is exactly the weighted term of
 // J = lambda_obs J_obs + lambda_cur J_cur + lambda_path J_path (up to the obstacle term's
-// constant, see ObstacleCost). Every parameter block is one point (x, y) in metres.
+// constant, see ObstacleCost). Every parameter block of the functors below is one point (x, y)
+// in metres; GroupedPointCost maps them onto the solver's blocks of several consecutive points.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
@@ -283,6 +286,130 @@ class PointCost final : public ceres::SizedCostFunction<4, 2, 2, 2> {
   ObstacleCost obstacle_;
   CurvatureCost curvature_;
   PathCost path_;
+};
+
+// Where one of PointCost's three points lives in a residual block of the solver: point `offset`
+// (counted in points) of the residual block's parameter block `block`, or, with block < 0, the
+// fixed point `fixed` (a segment's start, goal or cusp, which is no parameter).
+struct PointSlot {
+  int block = -1;
+  int offset = 0;
+  Eigen::Vector2d fixed = Eigen::Vector2d::Zero();
+  bool operator==(const PointSlot& s) const { return block == s.block && offset == s.offset && fixed == s.fixed; }
+};
+
+// One point's terms in a GroupedPointCost: where its three points live, and whether the
+// start's and the end's heading terms (which act on the centre point) join PointCost's four.
+struct GroupedPoint {
+  std::array<PointSlot, 3> slots;
+  bool start_heading = false;
+  bool end_heading = false;
+  bool operator==(const GroupedPoint& g) const {
+    return slots == g.slots && start_heading == g.start_heading && end_heading == g.end_heading;
+  }
+};
+
+// The layout of one GroupedPointCost: its points (the first num_points) and its one or two
+// parameter blocks' sizes in doubles (2 per point).
+struct PointGroup {
+  static constexpr int kMaxPoints = 4;
+  std::array<GroupedPoint, kMaxPoints> points;
+  int num_points = 0;
+  std::array<int, 2> block_sizes{};
+  int num_blocks = 0;
+  bool operator==(const PointGroup& g) const {
+    return points == g.points && num_points == g.num_points && block_sizes == g.block_sizes &&
+           num_blocks == g.num_blocks;
+  }
+};
+
+// The terms of several consecutive interior points in one residual block, over parameter blocks
+// that each hold several consecutive points: the solver's problem then has one parameter block
+// per group of points and one residual block per group of terms instead of one of each per
+// point, which cuts Ceres' per-block work (the J^T J cells, the damping rows, the evaluation
+// bookkeeping) while every residual, and so every LM step, stays the same up to rounding. Per
+// point, the residuals are PointCost's four, then the start's and the end's heading terms where
+// they apply; the Jacobian of each parameter block is PointCost's (and EndHeadingCost's) per
+// point, in the point's two columns, zero elsewhere.
+class GroupedPointCost final : public ceres::CostFunction {
+ public:
+  // `point`, `start_heading` and `end_heading` must outlive this cost.
+  GroupedPointCost(const PointCost& point, const PointGroup& group, const EndHeadingCost& start_heading,
+                   const EndHeadingCost& end_heading)
+      : point_(point), group_(group), start_heading_(start_heading), end_heading_(end_heading) {
+    int rows = 0;
+    for (int q = 0; q < group.num_points; ++q) {
+      const GroupedPoint& g = group.points[static_cast<std::size_t>(q)];
+      rows += 4 + (g.start_heading ? 1 : 0) + (g.end_heading ? 1 : 0);
+    }
+    set_num_residuals(rows);
+    for (int b = 0; b < group.num_blocks; ++b)
+      mutable_parameter_block_sizes()->push_back(group.block_sizes[static_cast<std::size_t>(b)]);
+  }
+
+  const PointGroup& group() const { return group_; }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int* sizes = group_.block_sizes.data();
+    if (jacobians != nullptr) {
+      for (int b = 0; b < group_.num_blocks; ++b) {
+        if (jacobians[b] != nullptr) std::fill(jacobians[b], jacobians[b] + num_residuals() * sizes[b], 0.0);
+      }
+    }
+    int row = 0;
+    for (int q = 0; q < group_.num_points; ++q) {
+      const GroupedPoint& g = group_.points[static_cast<std::size_t>(q)];
+      const double* p[3];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const PointSlot& slot = g.slots[k];
+        p[k] = slot.block < 0 ? slot.fixed.data() : parameters[slot.block] + 2 * slot.offset;
+      }
+      const EndHeadingCost* heading[2] = {g.start_heading ? &start_heading_ : nullptr,
+                                          g.end_heading ? &end_heading_ : nullptr};
+      if (jacobians == nullptr) {
+        if (!point_.Evaluate(p, residuals + row, nullptr)) return false;
+        row += 4;
+        for (const EndHeadingCost* h : heading) {
+          if (h != nullptr && !h->Evaluate(p + 1, residuals + row++, nullptr)) return false;
+        }
+        continue;
+      }
+      double jp[3][8];  // PointCost's 4 x 2 row-major Jacobian per point
+      double* jp_ptr[3] = {jp[0], jp[1], jp[2]};
+      if (!point_.Evaluate(p, residuals + row, jp_ptr)) return false;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const PointSlot& slot = g.slots[k];
+        if (slot.block < 0 || jacobians[slot.block] == nullptr) continue;
+        const int cols = sizes[slot.block];
+        double* j = jacobians[slot.block] + row * cols + 2 * slot.offset;
+        for (int r = 0; r < 4; ++r) {
+          j[r * cols] = jp[k][2 * r];
+          j[r * cols + 1] = jp[k][2 * r + 1];
+        }
+      }
+      row += 4;
+      const PointSlot& centre = g.slots[1];  // always a free point
+      for (const EndHeadingCost* h : heading) {
+        if (h == nullptr) continue;
+        double jh[2];
+        double* jh_ptr[1] = {jh};
+        if (!h->Evaluate(p + 1, residuals + row, jh_ptr)) return false;
+        if (jacobians[centre.block] != nullptr) {
+          double* j = jacobians[centre.block] + row * sizes[centre.block] + 2 * centre.offset;
+          j[0] = jh[0];
+          j[1] = jh[1];
+        }
+        ++row;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const PointCost& point_;
+  PointGroup group_;
+  const EndHeadingCost& start_heading_;
+  const EndHeadingCost& end_heading_;
 };
 
 }  // namespace smoother_internal

@@ -279,5 +279,95 @@ TEST(SmootherCosts, SmoothedCurvatureJacobiansMatchNumericInsideTheBand) {
   EXPECT_GT(in_band, 10);
 }
 
+// The solver's residual blocks over blocks of two points: the same residuals as PointCost and
+// EndHeadingCost at every point they cover, in order, and Jacobians that match central differences
+// in every column, including the zero columns of the points a term does not read.
+TEST(SmootherCosts, GroupedPointCostStacksThePointTermsOverBlocksOfPoints) {
+  CorridorWorld world;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const si::PointCost point(world.voronoi, 0.5, true, 1e-3, 0.3, 0.6, 0.2);
+  const Eigen::Vector2d q0(5.0, 2.5), q5(7.5, 2.9);
+  const si::EndHeadingCost start(q0, 0.1, true, 0.3, 0.6);
+  const si::EndHeadingCost goal(q5, 0.2, false, 0.3, 0.6);
+  // Six points q0, p1 .. p4, q5; block a = (p1, p2), block b = (p3, p4). Point i reads i - 1,
+  // i, i + 1: point 1 reads q0 and a, points 2 and 3 read a and b, point 4 reads b and q5.
+  auto slot = [](int block, int offset) {
+    si::PointSlot s;
+    s.block = block;
+    s.offset = offset;
+    return s;
+  };
+  auto fixed = [](const Eigen::Vector2d& q) {
+    si::PointSlot s;
+    s.fixed = q;
+    return s;
+  };
+  si::PointGroup first, middle, last;
+  first.num_points = 1;
+  first.points[0].slots = {fixed(q0), slot(0, 0), slot(0, 1)};
+  first.points[0].start_heading = true;
+  first.num_blocks = 1;
+  first.block_sizes = {4, 0};
+  middle.num_points = 2;
+  middle.points[0].slots = {slot(0, 0), slot(0, 1), slot(1, 0)};
+  middle.points[1].slots = {slot(0, 1), slot(1, 0), slot(1, 1)};
+  middle.num_blocks = 2;
+  middle.block_sizes = {4, 4};
+  last.num_points = 1;
+  last.points[0].slots = {slot(0, 0), slot(0, 1), fixed(q5)};
+  last.points[0].end_heading = true;
+  last.num_blocks = 1;
+  last.block_sizes = {4, 0};
+  const si::GroupedPointCost first_cost(point, first, start, goal);
+  const si::GroupedPointCost middle_cost(point, middle, start, goal);
+  const si::GroupedPointCost last_cost(point, last, start, goal);
+  ASSERT_EQ(first_cost.num_residuals(), 5);
+  ASSERT_EQ(middle_cost.num_residuals(), 8);
+  ASSERT_EQ(last_cost.num_residuals(), 5);
+  int checked = 0;
+  for (int k = 0; k < 40; ++k) {
+    double a[4] = {5.5 + 0.1 * u(rng), 2.6 + 0.1 * u(rng), 6.0 + 0.1 * u(rng), 2.7 + 0.1 * u(rng)};
+    double b[4] = {6.5 + 0.1 * u(rng), 2.8 + 0.1 * u(rng), 7.0 + 0.1 * u(rng), 2.8 + 0.1 * u(rng)};
+    const std::vector<Eigen::Vector2d> p = {q0, {a[0], a[1]}, {a[2], a[3]}, {b[0], b[1]}, {b[2], b[3]}, q5};
+    bool near_kink = std::abs(si::EndCurvature(0.1, p[1] - p[0]) - 0.6) < 0.05 ||
+                     std::abs(si::EndCurvature(0.2, p[5] - p[4]) - 0.6) < 0.05;
+    for (std::size_t i = 1; i + 1 < p.size(); ++i)
+      near_kink = near_kink || std::abs(si::PointCurvature(p[i - 1], p[i], p[i + 1]) - 0.6) < 0.05;
+    if (near_kink) continue;
+    ++checked;
+    ExpectJacobiansMatch(first_cost, {a});
+    ExpectJacobiansMatch(middle_cost, {a, b});
+    ExpectJacobiansMatch(last_cost, {b});
+    // The residuals against the point terms evaluated directly.
+    std::vector<double> expected;
+    for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+      const double* params[] = {p[i - 1].data(), p[i].data(), p[i + 1].data()};
+      double r[4];
+      ASSERT_TRUE(point.Evaluate(params, r, nullptr));
+      expected.insert(expected.end(), r, r + 4);
+      double h;
+      if (i == 1) {
+        ASSERT_TRUE(start.Evaluate(params + 1, &h, nullptr));
+        expected.push_back(h);
+      }
+      if (i + 2 == p.size()) {
+        ASSERT_TRUE(goal.Evaluate(params + 1, &h, nullptr));
+        expected.push_back(h);
+      }
+    }
+    std::vector<double> r(18);
+    const double* pa[] = {a};
+    const double* pab[] = {a, b};
+    const double* pb[] = {b};
+    ASSERT_TRUE(first_cost.Evaluate(pa, r.data(), nullptr));
+    ASSERT_TRUE(middle_cost.Evaluate(pab, r.data() + 5, nullptr));
+    ASSERT_TRUE(last_cost.Evaluate(pb, r.data() + 13, nullptr));
+    ASSERT_EQ(expected.size(), r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) EXPECT_EQ(r[i], expected[i]) << "residual " << i;
+  }
+  EXPECT_GT(checked, 20);
+}
+
 }  // namespace
 }  // namespace rteb
