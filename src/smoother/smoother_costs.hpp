@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
@@ -74,6 +75,44 @@ inline double EndCurvature(double motion_heading_rad, const Eigen::Vector2d& cho
       AngleDiff(std::atan2(chord_in_motion_direction.y(), chord_in_motion_direction.x()), motion_heading_rad);
   return 2.0 * std::abs(delta) / l;
 }
+
+// A Field2D that remembers the value and gradient of its last `period` lookups, for one
+// single-threaded Ceres solve whose residual evaluations each ask for the same number of
+// points (`period`) in the same order: Ceres evaluates the residuals at a candidate point and,
+// when the step is accepted, the residuals and Jacobian at the same point again, so the second
+// lookup of each point is answered from here. The k-th lookup of a pass is compared with the
+// k-th of the previous one by its exact coordinates, so an answer is always the field's own
+// (bit-identical; a pass in another order only misses). Not thread-safe, unlike the Field2D
+// contract asks: private to one solve.
+class FieldMemo final : public Field2D {
+ public:
+  FieldMemo(const Field2D& field, std::size_t period) : field_(field), entries_(std::max<std::size_t>(period, 1)) {}
+
+  double Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient) const override {
+    Entry& e = entries_[next_];
+    next_ = next_ + 1 == entries_.size() ? 0 : next_ + 1;
+    if (!(e.used && e.x == x_m && e.y == y_m)) {
+      e.value = field_.Evaluate(x_m, y_m, &e.gradient);
+      e.x = x_m;
+      e.y = y_m;
+      e.used = true;
+    }
+    if (gradient != nullptr) *gradient = e.gradient;
+    return e.value;
+  }
+
+ private:
+  struct Entry {
+    double x = 0.0;
+    double y = 0.0;
+    double value = 0.0;
+    Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
+    bool used = false;
+  };
+  const Field2D& field_;
+  mutable std::vector<Entry> entries_;
+  mutable std::size_t next_ = 0;
+};
 
 // J_obs for one point, in one of two forms (Smoother::Options::obstacle_term):
 // - squared: r = sqrt(2 w) F_v, so 0.5 r^2 = w F_v^2. Gauss–Newton steps land on the Voronoi

@@ -54,6 +54,54 @@ void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::vector<double*> 
   }
 }
 
+// A Field2D that counts its lookups.
+class CountingField final : public Field2D {
+ public:
+  explicit CountingField(const Field2D& field) : field_(field) {}
+  double Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient) const override {
+    ++calls;
+    return field_.Evaluate(x_m, y_m, gradient);
+  }
+  mutable int calls = 0;
+
+ private:
+  const Field2D& field_;
+};
+
+// The memo answers a repeated pass from memory with the field's own values and gradients, and
+// asks the field again for every point that changed or came out of order.
+TEST(SmootherCosts, FieldMemoRepeatsTheFieldExactly) {
+  CorridorWorld world;
+  const CountingField counted(world.voronoi);
+  const si::FieldMemo memo(counted, 5);
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> ux(1.0, 19.0), uy(1.05, 4.95);
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 5; ++i) points.emplace_back(ux(rng), uy(rng));
+  // One pass of lookups (with the gradient on every other one), each checked against the field.
+  auto pass = [&](const std::vector<Eigen::Vector2d>& ps) {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Eigen::Vector2d& p = ps[i];
+      Eigen::Vector2d g, g_ref;
+      const double v = memo.Evaluate(p.x(), p.y(), i % 2 == 0 ? &g : nullptr);
+      EXPECT_EQ(v, world.voronoi.Evaluate(p.x(), p.y(), &g_ref));
+      if (i % 2 == 0) {
+        EXPECT_EQ(g, g_ref);
+      }
+    }
+  };
+  pass(points);
+  EXPECT_EQ(counted.calls, 5);
+  counted.calls = 0;
+  pass(points);  // the same points in the same order: all answered, gradients too
+  pass(points);
+  EXPECT_EQ(counted.calls, 0);
+  const std::vector<Eigen::Vector2d> changed = {points[0], points[1] + Eigen::Vector2d(1e-12, 0.0), points[2],
+                                                points[4], points[3]};
+  pass(changed);
+  EXPECT_EQ(counted.calls, 3);  // the moved point and the two out of order
+}
+
 TEST(SmootherCosts, ObstacleJacobianMatchesNumericInBothForms) {
   CorridorWorld world;
   std::mt19937 rng(7);
