@@ -344,6 +344,7 @@ void VisitPlanner(V& v, O& o) {
   v("goal_heading_tolerance_rad", o.goal_heading_tolerance_rad);
   v("recovery_hold_distance_m", o.recovery_hold_distance_m);
   v("recovery_curvature_share", o.recovery_curvature_share);
+  v("recovery_margin_share", o.recovery_margin_share);
   v("recovery_resume_cycles", o.recovery_resume_cycles);
   v("recovery_resume_start_m", o.recovery_resume_start_m);
   v("recovery_resume_heading_rad", o.recovery_resume_heading_rad);

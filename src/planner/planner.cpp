@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -71,6 +72,8 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (stall_cycles < 1) return fail("stall_cycles", "must be >= 1");
   if (!non_negative(brake_factor)) return fail("brake_factor", "must be finite and >= 0");
   if (!non_negative(aligning_max_speed_mps)) return fail("aligning_max_speed_mps", "must be finite and >= 0");
+  if (!(std::isfinite(recovery_margin_share) && recovery_margin_share >= 0.0 && recovery_margin_share <= 1.0))
+    return fail("recovery_margin_share", "must be in [0, 1]");
   if (!(std::isfinite(recovery_curvature_share) && recovery_curvature_share > 0.0 && recovery_curvature_share <= 1.0))
     return fail("recovery_curvature_share", "must be in (0, 1]");
   return true;
@@ -107,9 +110,30 @@ struct Planner::Impl {
   // The grid of the current cycle: the caller's (Plan with a map) or our own copy (SetMap).
   const OccupancyGrid* grid = nullptr;
   OccupancyGrid owned_grid;
-  // A recovery being followed: its local goal.
+  // A recovery being followed: its local goal, and the obstacle-margin scale of its bands
+  // (1 unless the recovery path passes closer than the band's margins; recovery_margin_share).
   bool holding = false;
   Pose2 held_goal;
+  double margin_scale = 1.0;
+  // The obstacle-margin scale for bands along `path`: recovery_margin_share of the path's
+  // smallest covering-circle clearance over the band's min_obstacle_dist_m, in [0.1, 1].
+  double MarginScaleAlong(const Path& path) const {
+    const TebOptions& t = options.teb;
+    if (!(options.recovery_margin_share > 0.0) || !(t.min_obstacle_dist_m > 0.0)) return 1.0;
+    const Field2D& clearance = distance_map.DistanceField();
+    const std::vector<Circle> circles = t.footprint.CoveringCircles(t.footprint_circles);
+    double margin = std::numeric_limits<double>::infinity();
+    for (const PathPose& pp : path.poses) {
+      const Pose2& p = pp.pose;
+      const double c = std::cos(p.theta()), sn = std::sin(p.theta());
+      for (const Circle& k : circles) {
+        const double x = p.x() + c * k.center_m.x() - sn * k.center_m.y();
+        const double y = p.y() + sn * k.center_m.x() + c * k.center_m.y();
+        margin = std::min(margin, clearance(x, y) - k.radius_m);
+      }
+    }
+    return std::clamp(options.recovery_margin_share * margin / t.min_obstacle_dist_m, 0.1, 1.0);
+  }
   // Consecutive cycles with a command slower than stall_speed_mps.
   int stalled_cycles = 0;
   // The last cycle's recovery search ran out of its budget; consecutive cycles that continued it.
@@ -176,6 +200,7 @@ void Planner::Reset() {
   impl_->teb.Reset();
   impl_->aligner.Reset();
   impl_->holding = false;
+  impl_->margin_scale = 1.0;
   impl_->stalled_cycles = 0;
   impl_->resumed_cycles = 0;
   impl_->search_pending = false;
@@ -254,6 +279,7 @@ TebSummary Planner::Impl::Optimize(const RobotState& state, const Pose2& goal, c
   request.clearance = &distance_map.DistanceField();
   request.grid = grid;
   request.initial_path = initial_path;
+  request.obstacle_margin_scale = margin_scale;
   const TebSummary s = teb.Optimize(request);
   d->teb_ms += s.total_time_ms;
   d->feasibility_ms += s.feasibility_time_ms;
@@ -324,6 +350,8 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   } else {
     holding = false;
   }
+  if (!holding) margin_scale = 1.0;
+  d.obstacle_margin_scale = margin_scale;
   if (!have_goal) {
     double max_length = options.local_goal_max_distance_m;
     if (goal_backoff_m > 0.0) {
@@ -416,6 +444,8 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   d.smoother_ms = MsSince(t_smooth);
   d.smoother_status = smoothing.status;
 
+  margin_scale = MarginScaleAlong(r.recovery_path);
+  d.obstacle_margin_scale = margin_scale;
   const TebSummary band = Optimize(state, local_goal, &r.recovery_path, &d);
   if (band.IsSolutionUsable()) {
     goal_backoff_m = 0.0;

@@ -35,6 +35,8 @@ struct CostContext {
   const Field2D* clearance = nullptr;
   /// Multiplies the obstacle weight (weight_adapt_factor^outer_iteration).
   double obstacle_weight_scale = 1.0;
+  /// Multiplies min_obstacle_dist and inflation_dist (TebRequest::obstacle_margin_scale).
+  double obstacle_margin_scale = 1.0;
   /// Robot velocity at the start: signed speed m/s, yaw rate rad/s.
   double start_v = 0.0;
   double start_omega = 0.0;
@@ -580,7 +582,9 @@ class ObstacleCost final : public CompactCost {
     const std::size_t nc = circles_.size();
     // No circle can be within the penalty bands: the field is a distance, so a circle at offset
     // o sees at least F(x, y) - |o|. Remembered values answer without a query when they can.
-    const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
+    const double min_dist = min_dist_ * ctx_->obstacle_margin_scale;
+    const double infl_dist = infl_dist_ * ctx_->obstacle_margin_scale;
+    const double clear_above = std::max(min_dist + eps_, infl_dist) + kLipschitzMargin;
     double c, sn;
     CosSin(s[2], heading_, &c, &sn);
     // Clear when every circle's remembered clearance proves it, or else the centre's.
@@ -610,7 +614,7 @@ class ObstacleCost final : public CompactCost {
         continue;
       }
       const double f = memo.Query(field, px, py, need_grad ? &grad : nullptr, gen);
-      const ObstacleRow h = FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
+      const ObstacleRow h = FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist, infl_dist, eps_);
       r[k] = h.residual;
       *correction += h.correction;
       if (row) {
@@ -657,7 +661,9 @@ class SegmentObstacleCost final : public CompactCost {
     const std::uint64_t gen = ctx_->field_generation;
     const std::size_t nc = circles_.size();
     const bool need_grad = j && (j[0] || j[1]);
-    const double clear_above = std::max(min_dist_ + eps_, infl_dist_) + kLipschitzMargin;
+    const double min_dist = min_dist_ * ctx_->obstacle_margin_scale;
+    const double infl_dist = infl_dist_ * ctx_->obstacle_margin_scale;
+    const double clear_above = std::max(min_dist + eps_, infl_dist) + kLipschitzMargin;
     auto zero_rows = [&](std::size_t row0, std::size_t rows) {
       std::fill(r + row0, r + row0 + rows, 0.0);
       for (int q = 0; q < 2; ++q)
@@ -693,7 +699,7 @@ class SegmentObstacleCost final : public CompactCost {
         }
         const double f = memo[1 + k].Query(field, px, py, need_grad ? &grad : nullptr, gen);
         const ObstacleRow h =
-            FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist_, infl_dist_, eps_);
+            FoldedObstacleRow(f - circles_[k].radius_m, w_obs, w_infl_, min_dist, infl_dist, eps_);
         r[row] = h.residual;
         *correction += h.correction;
         if (!need_grad) continue;

@@ -283,6 +283,8 @@ struct TebOptimizer::Impl {
           return "request.initial_path pose " + std::to_string(i) + " lies outside the map";
       }
     }
+    if (!(Finite(r.obstacle_margin_scale) && r.obstacle_margin_scale > 0.0 && r.obstacle_margin_scale <= 1.0))
+      return "request.obstacle_margin_scale must be in (0, 1]";
     if (r.via_points) {
       for (std::size_t i = 0; i < r.via_points->size(); ++i)
         if (!(*r.via_points)[i].allFinite()) return "request.via_points[" + std::to_string(i) + "] is not finite";
@@ -372,6 +374,7 @@ TebSummary TebOptimizer::Optimize(const TebRequest& request) {
   im.context.start_omega = request.start_omega_radps;
   im.context.goal_v = request.goal_v_mps;
   im.context.goal_omega = request.goal_omega_radps;
+  im.context.obstacle_margin_scale = request.obstacle_margin_scale;
   summary.init_time_ms = MsSince(t_start);
 
   // The obstacle weight grows by weight_adapt_factor per outer iteration (TEB). A warm band

@@ -25,6 +25,7 @@ struct ClosedLoop {
   PlanResult last;
   std::vector<Pose2> local_goals;
   double max_aligning_speed_mps = 0.0;  // largest |commanded speed| while the aligner was active
+  double min_margin_scale = 1.0;        // smallest band obstacle-margin scale used
 
   ClosedLoop(const PlannerOptions& options, const Pose2& start, const std::vector<Pose2>& waypoints)
       : planner(options) {
@@ -41,6 +42,7 @@ struct ClosedLoop {
       if (last.status == PlanStatus::kGoalReached) return true;
       if (last.diagnostics.recovery_ran) ++recoveries;
       if (last.command.stop) ++stops;
+      min_margin_scale = std::min(min_margin_scale, last.diagnostics.obstacle_margin_scale);
       if (last.diagnostics.aligner_phase != GoalAligner::Phase::kInactive && !last.command.stop)
         max_aligning_speed_mps = std::max(max_aligning_speed_mps, std::abs(last.command.speed_mps));
       if (local_goals.empty() || Distance(local_goals.back(), last.diagnostics.local_goal) > 1e-6)
@@ -153,6 +155,32 @@ TEST(Planner, RecoveryPassesAWallOpeningThatPlainTebCannot) {
   // It ends stopped in front of the wall, saying why.
   EXPECT_EQ(teb.last.status, PlanStatus::kInfeasibleStopped) << teb.last.BriefReport();
   EXPECT_LT(teb.state.pose.x(), 12.0);
+}
+
+// A 1.4 m opening leaves the 0.75 m wide body less than the band's 0.5 m margin a side: the
+// recovered bands through it use margins scaled to the recovery path's clearance.
+TEST(Planner, RecoveredBandsThroughANarrowGapUseSmallerMargins) {
+  OccupancyGrid map(300, 200, 0.1);
+  for (int y = 0; y < 200; ++y) {
+    if (y >= 93 && y < 107) continue;  // 1.4 m, on the straight line
+    for (int x = 120; x < 130; ++x) map.Set(x, y, CellState::kOccupied);
+  }
+  const Pose2 start(2.0, 10.0, 0.0);
+  const std::vector<Pose2> route = {Pose2(26.0, 10.0, 0.0)};
+  ClosedLoop loop(Deterministic(), start, route);
+  const bool reached = loop.Run(map, 600);
+  EXPECT_TRUE(reached) << loop.last.BriefReport();
+  EXPECT_FALSE(loop.collided);
+  EXPECT_GT(loop.recoveries, 0);
+  EXPECT_LT(loop.min_margin_scale, 1.0);
+  EXPECT_GE(loop.min_margin_scale, 0.1);
+  RecordProperty("min_margin_scale", std::to_string(loop.min_margin_scale));
+
+  PlannerOptions bad = Deterministic();
+  bad.recovery_margin_share = 1.5;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("recovery_margin_share"), std::string::npos) << why;
 }
 
 // A recovery search larger than one cycle's budget continues over the following cycles while

@@ -215,6 +215,31 @@ TEST_F(CostTermsTest, ObstacleValue) {
   EXPECT_NEAR(r[0] * r[0] + r[1] * r[1], 100.0 * 0.25 * 0.25 + 0.1 * 0.3 * 0.3, 1e-12);
 }
 
+// The context's margin scale acts as if the costs had been built with scaled margins.
+TEST_F(CostTermsTest, MarginScaleEqualsScaledMargins) {
+  const teb_test::DiscField field({{Eigen::Vector2d(0.5, 0.2), 0.4}, {Eigen::Vector2d(-1.5, 0.8), 0.6}});
+  CostContext scaled, plain;
+  scaled.clearance = plain.clearance = &field;
+  scaled.obstacle_margin_scale = 0.4;
+  const auto circles = Footprint::Hunter2().CoveringCircles(3);
+  const ObstacleCost a(&scaled, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+  const ObstacleCost b(&plain, circles, 50.0, 0.1, 0.4 * 0.5, 0.4 * 0.6, 0.05);
+  const SegmentObstacleCost sa(&scaled, circles, 2, 50.0, 0.1, 0.5, 0.6, 0.05);
+  const SegmentObstacleCost sb(&plain, circles, 2, 50.0, 0.1, 0.4 * 0.5, 0.4 * 0.6, 0.05);
+  int differs_from_full = 0;
+  const ObstacleCost full(&plain, circles, 50.0, 0.1, 0.5, 0.6, 0.05);
+  for (int i = 0; i < 200; ++i) {
+    const auto p = RandomPose(2.5), q = NextPose(p, 0.5);
+    Blocks ja, jb;
+    EXPECT_EQ(Eval(a, {p}, &ja), Eval(b, {p}, &jb));
+    EXPECT_EQ(ja, jb);
+    EXPECT_EQ(Eval(sa, {p, q}, &ja), Eval(sb, {p, q}, &jb));
+    EXPECT_EQ(ja, jb);
+    if (Eval(a, {p}, nullptr) != Eval(full, {p}, nullptr)) ++differs_from_full;
+  }
+  EXPECT_GT(differs_from_full, 0);  // the scale does change the cost
+}
+
 // One folded row per circle (FoldedObstacleRow) carries the cost, the gradient and the
 // Gauss-Newton matrix of TEB's two rows (obstacle and inflation), whichever hinges are active.
 TEST(FoldedObstacleRow, SameCostGradientAndGaussNewtonAsTwoRows) {

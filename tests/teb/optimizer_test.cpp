@@ -104,6 +104,36 @@ TEST(TebOptimizer, TooFastBandIsRetimedToTheSpeedLimits) {
   EXPECT_NE(s1.BriefReport().find("slowed to the speed limits"), std::string::npos) << s1.BriefReport();
 }
 
+// A passage 1.5 m wide leaves a 0.75 m wide body 0.375 m a side minus the circles' overhang,
+// less than the 0.5 m margin: with the full margin the band is pushed from both walls; with the
+// margins scaled to what the passage leaves, the obstacle term is quiet on the centre line.
+TEST(TebOptimizer, ObstacleMarginScaleIsValidatedAndLowersTheObstacleCost) {
+  OccupancyGrid grid = FreeGrid();
+  std::vector<Disc> discs;
+  for (double x = -1.0; x <= 1.0; x += 0.1) {
+    discs.push_back({Eigen::Vector2d(x, 0.85), 0.1});
+    discs.push_back({Eigen::Vector2d(x, -0.85), 0.1});
+  }
+  const DiscField field(discs);
+  TebRequest r = Request(Pose2(-3, 0, 0), Pose2(3, 0, 0), field, grid);
+  TebOptimizer full;
+  const TebSummary s_full = full.Optimize(r);
+  ASSERT_TRUE(s_full.status == TebStatus::kFeasible || s_full.status == TebStatus::kInfeasible) << s_full.BriefReport();
+  r.obstacle_margin_scale = 0.2;
+  TebOptimizer scaled;
+  const TebSummary s_scaled = scaled.Optimize(r);
+  ASSERT_TRUE(s_scaled.status == TebStatus::kFeasible || s_scaled.status == TebStatus::kInfeasible)
+      << s_scaled.BriefReport();
+  EXPECT_LT(s_scaled.final_cost, s_full.final_cost);
+  for (double bad : {0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    r.obstacle_margin_scale = bad;
+    TebOptimizer o;
+    const TebSummary s = o.Optimize(r);
+    EXPECT_EQ(s.status, TebStatus::kInvalidInput) << bad;
+    EXPECT_NE(s.message.find("obstacle_margin_scale"), std::string::npos) << s.message;
+  }
+}
+
 // The smallest turning radius over the band's segments, relative to rho_min.
 double MinRadiusRatio(const TimedElasticBand& band, double rho_min) {
   double worst = std::numeric_limits<double>::infinity();

@@ -60,6 +60,14 @@ struct PlannerOptions {
   /// Hybrid A* plans the recovery with this share of the vehicle's curvature limit (0, 1], so
   /// that the band reinitialised from its path keeps a margin to rho_min after optimisation.
   double recovery_curvature_share = 0.85;
+  /// A band initialised from a recovery path, and the held bands that follow it, keep the
+  /// obstacle margins (teb.min_obstacle_dist_m, teb.inflation_dist_m) scaled down to this share
+  /// of the path's smallest covering-circle clearance where the path passes closer than
+  /// min_obstacle_dist_m (never below a tenth of them; TebRequest::obstacle_margin_scale). A
+  /// gap narrower than the margins pushes the band from both walls at once and it dithers at
+  /// the gap's mouth; the recovery path shows how close the passage is. [0, 1]; 0 keeps the
+  /// full margins always.
+  double recovery_margin_share = 0.8;
   /// A recovery search whose budget (hybrid_astar.max_expansions / max_planning_time_s) ran out
   /// is continued (HybridAStar::Resume) in up to this many following cycles while the robot
   /// waits: its pose within recovery_resume_start_m and recovery_resume_heading_rad of the
@@ -176,6 +184,9 @@ struct PlanDiagnostics {
   SmootherStatus smoother_status = SmootherStatus::kNotRun;
   /// Following a band recovered in an earlier cycle (see recovery_hold_distance_m).
   bool holding_recovery = false;
+  /// The scale of the band's obstacle margins this cycle (1, or less along a recovery path
+  /// through a passage narrower than the margins; see recovery_margin_share).
+  double obstacle_margin_scale = 1.0;
   /// The recovery continued the search of an earlier cycle (see recovery_resume_cycles).
   bool recovery_resumed = false;
   /// The recovery ran because the robot had stalled, not because the band was infeasible.

@@ -67,6 +67,11 @@ struct TebRequest {
   const std::vector<Eigen::Vector2d>* via_points = nullptr;
   /// Drop the previous band and start from a straight line.
   bool force_reinit = false;
+  /// Scales the obstacle term's margins (TebOptions::min_obstacle_dist_m and inflation_dist_m)
+  /// for this optimisation, in (0, 1]. A passage narrower than the margins leaves the band
+  /// pushed from both sides at once; the planner shrinks them to what its recovery path
+  /// through such a passage keeps (PlannerOptions::recovery_margin_share).
+  double obstacle_margin_scale = 1.0;
 };
 
 /// What one optimisation did. Starts as "not run".
