@@ -19,6 +19,7 @@ goal_heading_tolerance_rad: 0.1
 recovery_hold_distance_m: 1
 recovery_curvature_share: 0.85
 recovery_margin_share: 0.8
+recovery_min_obstacle_dist_m: 0.2
 recovery_resume_cycles: 10
 recovery_resume_start_m: 0.1
 recovery_resume_heading_rad: 0.1

@@ -345,6 +345,7 @@ void VisitPlanner(V& v, O& o) {
   v("recovery_hold_distance_m", o.recovery_hold_distance_m);
   v("recovery_curvature_share", o.recovery_curvature_share);
   v("recovery_margin_share", o.recovery_margin_share);
+  v("recovery_min_obstacle_dist_m", o.recovery_min_obstacle_dist_m);
   v("recovery_resume_cycles", o.recovery_resume_cycles);
   v("recovery_resume_start_m", o.recovery_resume_start_m);
   v("recovery_resume_heading_rad", o.recovery_resume_heading_rad);

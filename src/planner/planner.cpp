@@ -74,6 +74,7 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!non_negative(aligning_max_speed_mps)) return fail("aligning_max_speed_mps", "must be finite and >= 0");
   if (!(std::isfinite(recovery_margin_share) && recovery_margin_share >= 0.0 && recovery_margin_share <= 1.0))
     return fail("recovery_margin_share", "must be in [0, 1]");
+  if (!non_negative(recovery_min_obstacle_dist_m)) return fail("recovery_min_obstacle_dist_m", "must be finite and >= 0");
   if (!(std::isfinite(recovery_curvature_share) && recovery_curvature_share > 0.0 && recovery_curvature_share <= 1.0))
     return fail("recovery_curvature_share", "must be in (0, 1]");
   return true;
@@ -116,10 +117,12 @@ struct Planner::Impl {
   Pose2 held_goal;
   double margin_scale = 1.0;
   // The obstacle-margin scale for bands along `path`: recovery_margin_share of the path's
-  // smallest covering-circle clearance over the band's min_obstacle_dist_m, in [0.1, 1].
+  // smallest covering-circle clearance over the band's min_obstacle_dist_m, but never below
+  // recovery_min_obstacle_dist_m, and at most 1.
   double MarginScaleAlong(const Path& path) const {
     const TebOptions& t = options.teb;
-    if (!(options.recovery_margin_share > 0.0) || !(t.min_obstacle_dist_m > 0.0)) return 1.0;
+    if (!(options.recovery_margin_share > 0.0) || !(t.min_obstacle_dist_m > options.recovery_min_obstacle_dist_m))
+      return 1.0;
     const Field2D& clearance = distance_map.DistanceField();
     const std::vector<Circle> circles = t.footprint.CoveringCircles(t.footprint_circles);
     double margin = std::numeric_limits<double>::infinity();
@@ -132,7 +135,8 @@ struct Planner::Impl {
         margin = std::min(margin, clearance(x, y) - k.radius_m);
       }
     }
-    return std::clamp(options.recovery_margin_share * margin / t.min_obstacle_dist_m, 0.1, 1.0);
+    const double floor = std::max(options.recovery_min_obstacle_dist_m / t.min_obstacle_dist_m, 1e-3);
+    return std::clamp(options.recovery_margin_share * margin / t.min_obstacle_dist_m, floor, 1.0);
   }
   // Consecutive cycles with a command slower than stall_speed_mps.
   int stalled_cycles = 0;

@@ -173,7 +173,7 @@ TEST(Planner, RecoveredBandsThroughANarrowGapUseSmallerMargins) {
   EXPECT_FALSE(loop.collided);
   EXPECT_GT(loop.recoveries, 0);
   EXPECT_LT(loop.min_margin_scale, 1.0);
-  EXPECT_GE(loop.min_margin_scale, 0.1);
+  EXPECT_GE(loop.min_margin_scale, 0.2 / 0.5 - 1e-12);  // recovery_min_obstacle_dist_m / min_obstacle_dist_m
   RecordProperty("min_margin_scale", std::to_string(loop.min_margin_scale));
 
   PlannerOptions bad = Deterministic();

@@ -63,11 +63,14 @@ struct PlannerOptions {
   /// A band initialised from a recovery path, and the held bands that follow it, keep the
   /// obstacle margins (teb.min_obstacle_dist_m, teb.inflation_dist_m) scaled down to this share
   /// of the path's smallest covering-circle clearance where the path passes closer than
-  /// min_obstacle_dist_m (never below a tenth of them; TebRequest::obstacle_margin_scale). A
-  /// gap narrower than the margins pushes the band from both walls at once and it dithers at
-  /// the gap's mouth; the recovery path shows how close the passage is. [0, 1]; 0 keeps the
-  /// full margins always.
+  /// min_obstacle_dist_m (TebRequest::obstacle_margin_scale), but min_obstacle_dist_m never
+  /// below recovery_min_obstacle_dist_m (metres, >= 0). A gap narrower than the margins pushes
+  /// the band from both walls at once and it dithers at the gap's mouth; the recovery path shows
+  /// how close the passage is, and the floor keeps room for the drive's tracking error (with
+  /// margins down to 0.05 m, 4 of 400 narrow-gap runs collided). recovery_margin_share in
+  /// [0, 1]; 0 keeps the full margins always.
   double recovery_margin_share = 0.8;
+  double recovery_min_obstacle_dist_m = 0.2;
   /// A recovery search whose budget (hybrid_astar.max_expansions / max_planning_time_s) ran out
   /// is continued (HybridAStar::Resume) in up to this many following cycles while the robot
   /// waits: its pose within recovery_resume_start_m and recovery_resume_heading_rad of the
