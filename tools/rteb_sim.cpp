@@ -103,20 +103,19 @@ int main(int argc, char** argv) {
     }
     options = loaded.value();
   }
+  // As rteb_eval's goal-alignment experiment: without --options, a parking world gets the
+  // parking adjustment (the default 0.5 m band margin does not fit the slot).
+  if (options_path.empty() && world_spec.rfind("parking:", 0) == 0) {
+    options = rteb::sim::ParkingAdjustment(options);
+    std::fprintf(stderr, "rteb_sim: parking world without --options: using the parking adjustment "
+                         "(goal_aligner.approach_in_reverse, teb.min_obstacle_dist_m 0.25, inflation 0.4)\n");
+  }
   if (planner_name == "teb") options = rteb::sim::TebBaselineOptions(options);
   if (print_options) {
     std::printf("%s", rteb::PlannerOptionsToYaml(options).c_str());
     return 0;
   }
   if (world_spec.empty()) return Usage("--world is required");
-  // As rteb_eval's goal-alignment experiment: without --options, a parking world gets the
-  // parking adjustment (the default 0.5 m band margin does not fit the slot).
-  if (options_path.empty() && world_spec.rfind("parking:", 0) == 0) {
-    options = rteb::sim::ParkingAdjustment(options);
-    if (planner_name == "teb") options = rteb::sim::TebBaselineOptions(options);
-    std::fprintf(stderr, "rteb_sim: parking world without --options: using the parking adjustment "
-                         "(goal_aligner.approach_in_reverse, teb.min_obstacle_dist_m 0.25, inflation 0.4)\n");
-  }
 
   rteb::Result<rteb::sim::World> world = rteb::sim::MakeWorld(world_spec, static_cast<std::uint32_t>(seed));
   sim.seed = static_cast<std::uint32_t>(noise_seed >= 0.0 ? noise_seed : seed);

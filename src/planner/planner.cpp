@@ -127,12 +127,9 @@ struct Planner::Impl {
     const std::vector<Circle> circles = t.footprint.CoveringCircles(t.footprint_circles);
     double margin = std::numeric_limits<double>::infinity();
     for (const PathPose& pp : path.poses) {
-      const Pose2& p = pp.pose;
-      const double c = std::cos(p.theta()), sn = std::sin(p.theta());
       for (const Circle& k : circles) {
-        const double x = p.x() + c * k.center_m.x() - sn * k.center_m.y();
-        const double y = p.y() + sn * k.center_m.x() + c * k.center_m.y();
-        margin = std::min(margin, clearance(x, y) - k.radius_m);
+        const Eigen::Vector2d centre = pp.pose.Transform(k.center_m);
+        margin = std::min(margin, clearance(centre.x(), centre.y()) - k.radius_m);
       }
     }
     const double floor = std::max(options.recovery_min_obstacle_dist_m / t.min_obstacle_dist_m, 1e-3);
@@ -173,14 +170,14 @@ struct Planner::Impl {
                   needed, state.v_mps, limit);
     return buf;
   }
-  // The command speed cap of this cycle (aligning_max_speed_mps while aligning), 0 = none.
-  double speed_cap_mps = 0.0;
-  // Takes the command (capped at speed_cap_mps) and the trajectory from the band, and counts
-  // stalled cycles.
+  // Takes the command (capped at aligning_max_speed_mps while the enabled aligner is active;
+  // a disabled aligner still reports kFinal near the goal, and plain TEB is not capped) and the
+  // trajectory from the band, and counts stalled cycles.
   void FollowBand(PlanResult* r) {
     r->command = ToDriveCommand(teb.Command());
-    if (speed_cap_mps > 0.0)
-      r->command.speed_mps = std::clamp(r->command.speed_mps, -speed_cap_mps, speed_cap_mps);
+    const double cap = options.aligning_max_speed_mps;
+    if (cap > 0.0 && options.goal_aligner.enabled && r->diagnostics.aligner_phase != GoalAligner::Phase::kInactive)
+      r->command.speed_mps = std::clamp(r->command.speed_mps, -cap, cap);
     r->trajectory = teb.band().ToTrajectory();
     stalled_cycles = std::abs(r->command.speed_mps) < options.stall_speed_mps ? stalled_cycles + 1 : 0;
   }
@@ -328,10 +325,6 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   const CollisionPolicy policy = options.teb.feasibility.collision_policy;
   const GoalAligner::Decision decision = aligner.Update(state.pose, final_goal);
   d.aligner_phase = decision.phase;
-  // (A disabled aligner still reports kFinal near the goal; plain TEB is not capped.)
-  speed_cap_mps = options.goal_aligner.enabled && decision.phase != GoalAligner::Phase::kInactive
-                      ? options.aligning_max_speed_mps
-                      : 0.0;
   // A local goal must be free for the band's exact check and for the recovery's conservative
   // circle check, or a recovery towards it could never succeed.
   const CircleFootprintChecker checker(distance_map, options.footprint, options.collision_checker);
