@@ -47,6 +47,8 @@ struct DistanceMap::Impl {
   int stride = 0;
   double res = 1.0;
   Pose2 origin;
+  double origin_cos = 1.0;  // of origin.theta(), for the field lookups
+  double origin_sin = 0.0;
   std::string frame_id = "map";
   bool wall = false;
   float distance_ceiling_m = 0.0f;
@@ -278,8 +280,8 @@ double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient)
   }
   const float* data = distance ? m.dist_m.data() : m.field.data();
   const float cap = distance ? m.distance_ceiling_m : 1.0f;
-  const double c = std::cos(m.origin.theta());
-  const double s = std::sin(m.origin.theta());
+  const double c = m.origin_cos;
+  const double s = m.origin_sin;
   const double dx = x_m - m.origin.x();
   const double dy = y_m - m.origin.y();
   // Lattice coordinates: sample (i, j) sits at the centre of cell (i, j). Beyond [-3, w + 1]
@@ -293,12 +295,26 @@ double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient)
   double wx[4], dwx[4], wy[4], dwy[4];
   CubicWeights(u - fu, wx, dwx);
   CubicWeights(v - fv, wy, dwy);
+  // The 4 x 4 samples i0 - 1 .. i0 + 2, j0 - 1 .. j0 + 2, in padded indices (+1; the ring is
+  // -1 and w / h). Inside the padded grid (almost every lookup) they are contiguous rows;
+  // nearer the edge each index clamps to the ring.
+  const auto ustride = static_cast<std::size_t>(m.stride);
   std::size_t col[4];
-  for (int k = 0; k < 4; ++k) col[k] = static_cast<std::size_t>(std::clamp(i0 - 1 + k, -1, m.w) + 1);
+  std::size_t row_offset[4];
+  if (i0 >= 0 && i0 + 2 <= m.w && j0 >= 0 && j0 + 2 <= m.h) {
+    for (int k = 0; k < 4; ++k) {
+      col[k] = static_cast<std::size_t>(i0 + k);
+      row_offset[k] = static_cast<std::size_t>(j0 + k) * ustride;
+    }
+  } else {
+    for (int k = 0; k < 4; ++k) {
+      col[k] = static_cast<std::size_t>(std::clamp(i0 - 1 + k, -1, m.w) + 1);
+      row_offset[k] = static_cast<std::size_t>(std::clamp(j0 - 1 + k, -1, m.h) + 1) * ustride;
+    }
+  }
   double value = 0.0, du = 0.0, dv = 0.0;
   for (int r = 0; r < 4; ++r) {
-    const int j = std::clamp(j0 - 1 + r, -1, m.h);
-    const float* row = data + static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(m.stride);
+    const float* row = data + row_offset[r];
     double rv = 0.0, rd = 0.0;
     for (int k = 0; k < 4; ++k) {
       const double sample = std::min(row[col[k]], cap);
@@ -399,6 +415,8 @@ Status DistanceMap::Build(const OccupancyGrid& grid) {
   m.stride = m.w + 2;
   m.res = grid.resolution();
   m.origin = grid.origin();
+  m.origin_cos = std::cos(m.origin.theta());
+  m.origin_sin = std::sin(m.origin.theta());
   m.frame_id = grid.frame_id();
   m.wall = m.options.outside == OutsideMapPolicy::kWall;
   m.cos_min_angle = std::cos(m.options.spur_min_angle_rad);
