@@ -1,5 +1,7 @@
 #include "rteb/core/collision.hpp"
 
+#include <algorithm>
+#include <array>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -20,6 +22,118 @@ bool SampledCollides(const OccupancyGrid& g, const Footprint& fp, const Pose2& p
     }
   }
   return false;
+}
+
+// Reference separating-axis test, every projection computed from the corners.
+bool ReferenceOverlap(const std::array<Eigen::Vector2d, 4>& rect, int cx, int cy) {
+  const std::array<Eigen::Vector2d, 4> cell = {Eigen::Vector2d(cx, cy), Eigen::Vector2d(cx + 1, cy),
+                                               Eigen::Vector2d(cx + 1, cy + 1), Eigen::Vector2d(cx, cy + 1)};
+  const std::array<Eigen::Vector2d, 4> axes = {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1),
+                                               (rect[1] - rect[0]).normalized(), (rect[3] - rect[0]).normalized()};
+  auto project = [](const std::array<Eigen::Vector2d, 4>& pts, const Eigen::Vector2d& axis, double* lo, double* hi) {
+    *lo = *hi = pts[0].dot(axis);
+    for (const auto& p : pts) {
+      *lo = std::min(*lo, p.dot(axis));
+      *hi = std::max(*hi, p.dot(axis));
+    }
+  };
+  for (const auto& axis : axes) {
+    double a_lo, a_hi, b_lo, b_hi;
+    project(rect, axis, &a_lo, &a_hi);
+    project(cell, axis, &b_lo, &b_hi);
+    if (a_hi <= b_lo + 1e-9 || b_hi <= a_lo + 1e-9) return false;
+  }
+  return true;
+}
+
+// The precomputed test agrees with the reference on rectangles against the cells around them:
+// rotated at random, axis-aligned on whole cells (edges lie on cell edges and only touch), and
+// rotated with their lowest corner exactly on the middle of a cell's top edge (the corner touches
+// the cell below it, which only the grid's y axis separates).
+TEST(RectCellTest, AgreesWithTheReferenceSeparatingAxisTest) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), len(0.2, 4.0), ang(-kPi, kPi), acute(0.05, 0.5 * kPi - 0.05);
+  std::uniform_int_distribution<int> whole(-3, 3), quarter(-2, 2);
+  int overlaps = 0, tests = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    std::array<Eigen::Vector2d, 4> rect;
+    if (trial % 3 == 0) {
+      rect = Footprint{1.0 * (1 + trial % 2), 1.0, 2.0}.Corners(Pose2(whole(rng), whole(rng), 0.5 * kPi * quarter(rng)));
+    } else if (trial % 3 == 1) {
+      rect = Footprint{len(rng), len(rng), len(rng)}.Corners(Pose2(pos(rng), pos(rng), ang(rng)));
+    } else {
+      const double a = acute(rng);
+      const Eigen::Vector2d v0(whole(rng) + 0.5, whole(rng));  // inside the top edge of the cell below
+      const Eigen::Vector2d d1 = len(rng) * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const Eigen::Vector2d d2 = len(rng) * Eigen::Vector2d(-std::sin(a), std::cos(a));
+      rect = {v0, v0 + d1, v0 + d1 + d2, v0 + d2};
+    }
+    const detail::RectCellTest test(rect);
+    for (int cy = -6; cy <= 6; ++cy) {
+      for (int cx = -6; cx <= 6; ++cx) {
+        const bool got = test.Overlaps(cx, cy);
+        ASSERT_EQ(got, ReferenceOverlap(rect, cx, cy)) << "trial " << trial << " cell " << cx << ", " << cy;
+        overlaps += got;
+        ++tests;
+      }
+    }
+  }
+  EXPECT_GT(overlaps, tests / 50);
+}
+
+// Reference: the reference test on every cell of the rectangle's bounding box.
+bool BoundingBoxCollides(const OccupancyGrid& g, const Footprint& fp, const Pose2& pose, const CollisionPolicy& policy) {
+  std::array<Eigen::Vector2d, 4> rect = fp.Corners(pose);
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  for (auto& p : rect) {
+    p = g.WorldToGrid(p);
+    min_x = std::min(min_x, p.x());
+    min_y = std::min(min_y, p.y());
+    max_x = std::max(max_x, p.x());
+    max_y = std::max(max_y, p.y());
+  }
+  for (int cy = static_cast<int>(std::floor(min_y)); cy <= static_cast<int>(std::floor(max_y)); ++cy) {
+    for (int cx = static_cast<int>(std::floor(min_x)); cx <= static_cast<int>(std::floor(max_x)); ++cx) {
+      const bool blocks = g.InBounds(cx, cy) ? g.At(cx, cy) == CellState::kOccupied ||
+                                                   (g.At(cx, cy) == CellState::kUnknown && policy.unknown_is_occupied)
+                                             : policy.outside_is_occupied;
+      if (blocks && ReferenceOverlap(rect, cx, cy)) return true;
+    }
+  }
+  return false;
+}
+
+// FootprintCollides agrees exactly with the reference scan: rotated grids, poses across the
+// grid's border, unknown cells, every combination of the policy's two switches.
+TEST(FootprintCollides, AgreesWithTheBoundingBoxReference) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-0.8, 3.8), ang(-kPi, kPi);
+  const Footprint fps[] = {Footprint{0.6, 0.2, 0.45}, Footprint::Hunter2()};
+  int collisions = 0, checks = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Pose2 origin = trial % 3 == 0 ? Pose2(0.3, -0.2, 0.4) : Pose2();
+    OccupancyGrid g(30, 30, 0.1, origin);
+    std::bernoulli_distribution occupied(0.02), unknown(0.02);
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 30; ++x) {
+        if (occupied(rng)) g.Set(x, y, CellState::kOccupied);
+        else if (unknown(rng)) g.Set(x, y, CellState::kUnknown);
+      }
+    const Pose2 pose = origin * Pose2(pos(rng), pos(rng), ang(rng));
+    for (const bool unknown_blocks : {false, true}) {
+      for (const bool outside_blocks : {false, true}) {
+        CollisionPolicy policy;
+        policy.unknown_is_occupied = unknown_blocks;
+        policy.outside_is_occupied = outside_blocks;
+        const bool got = FootprintCollides(g, fps[trial % 2], pose, policy);
+        ASSERT_EQ(got, BoundingBoxCollides(g, fps[trial % 2], pose, policy)) << "trial " << trial;
+        collisions += got;
+        ++checks;
+      }
+    }
+  }
+  EXPECT_GT(collisions, checks / 10);  // both outcomes are exercised
+  EXPECT_LT(collisions, checks - checks / 10);
 }
 
 TEST(FootprintCollides, FreeAndBlocked) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -21,40 +22,67 @@ struct CollisionPolicy {
 
 namespace detail {
 
-// Projection of four points onto an axis.
-inline void Project(const std::array<Eigen::Vector2d, 4>& pts, const Eigen::Vector2d& axis, double* lo,
-                    double* hi) {
-  *lo = *hi = pts[0].dot(axis);
-  for (int i = 1; i < 4; ++i) {
-    const double d = pts[static_cast<std::size_t>(i)].dot(axis);
-    *lo = std::min(*lo, d);
-    *hi = std::max(*hi, d);
+// Separating-axis test between one rectangle (corners in grid units, in order) and unit cells
+// [cx, cx+1] x [cy, cy+1], with everything about the rectangle computed once: its bounding box
+// (the grid axes) and its extent along its own two edge directions, on which a cell's extent is
+// its corner's projection plus fixed offsets. Touching (overlap below 1e-9 cells) does not count.
+class RectCellTest {
+ public:
+  explicit RectCellTest(const std::array<Eigen::Vector2d, 4>& rect) {
+    lo_[0] = hi_[0] = rect[0].x();
+    lo_[1] = hi_[1] = rect[0].y();
+    for (std::size_t i = 1; i < 4; ++i) {
+      lo_[0] = std::min(lo_[0], rect[i].x());
+      hi_[0] = std::max(hi_[0], rect[i].x());
+      lo_[1] = std::min(lo_[1], rect[i].y());
+      hi_[1] = std::max(hi_[1], rect[i].y());
+    }
+    axes_[0] = (rect[1] - rect[0]).normalized();
+    axes_[1] = (rect[3] - rect[0]).normalized();
+    for (std::size_t a = 0; a < 2; ++a) {
+      const Eigen::Vector2d& e = axes_[a];
+      lo_[2 + a] = hi_[2 + a] = rect[0].dot(e);
+      for (std::size_t i = 1; i < 4; ++i) {
+        const double d = rect[i].dot(e);
+        lo_[2 + a] = std::min(lo_[2 + a], d);
+        hi_[2 + a] = std::max(hi_[2 + a], d);
+      }
+      // A unit cell's corners project to its lower-left corner's projection plus these.
+      cell_lo_[a] = std::min({0.0, e.x(), e.y(), e.x() + e.y()});
+      cell_hi_[a] = std::max({0.0, e.x(), e.y(), e.x() + e.y()});
+    }
   }
-}
+
+  bool Overlaps(int cx, int cy) const {
+    constexpr double kEps = 1e-9;
+    const double x = cx, y = cy;
+    if (hi_[0] <= x + kEps || x + 1.0 <= lo_[0] + kEps) return false;
+    if (hi_[1] <= y + kEps || y + 1.0 <= lo_[1] + kEps) return false;
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double base = x * axes_[a].x() + y * axes_[a].y();
+      if (hi_[2 + a] <= base + cell_lo_[a] + kEps || base + cell_hi_[a] <= lo_[2 + a] + kEps) return false;
+    }
+    return true;
+  }
+
+ private:
+  std::array<Eigen::Vector2d, 2> axes_;
+  std::array<double, 4> lo_{}, hi_{};  // along x, y, axes_[0], axes_[1]
+  std::array<double, 2> cell_lo_{}, cell_hi_{};
+};
 
 // Separating-axis test between a rectangle (corners in grid units, in order) and the unit cell
 // [cx, cx+1] x [cy, cy+1]. Touching (overlap below 1e-9 cells) does not count.
 inline bool RectOverlapsCell(const std::array<Eigen::Vector2d, 4>& rect, int cx, int cy) {
-  constexpr double kEps = 1e-9;
-  const std::array<Eigen::Vector2d, 4> cell = {Eigen::Vector2d(cx, cy), Eigen::Vector2d(cx + 1, cy),
-                                               Eigen::Vector2d(cx + 1, cy + 1), Eigen::Vector2d(cx, cy + 1)};
-  const Eigen::Vector2d e0 = (rect[1] - rect[0]).normalized();
-  const Eigen::Vector2d e1 = (rect[3] - rect[0]).normalized();
-  const std::array<Eigen::Vector2d, 4> axes = {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), e0, e1};
-  for (const auto& axis : axes) {
-    double a_lo, a_hi, b_lo, b_hi;
-    Project(rect, axis, &a_lo, &a_hi);
-    Project(cell, axis, &b_lo, &b_hi);
-    if (a_hi <= b_lo + kEps || b_hi <= a_lo + kEps) return false;
-  }
-  return true;
+  return RectCellTest(rect).Overlaps(cx, cy);
 }
 
 }  // namespace detail
 
 /// Exact check of the footprint rectangle at `pose` (in the grid's frame) against the grid:
 /// true when the rectangle overlaps the interior of any blocking cell (occupied, or unknown /
-/// outside as `policy` says). Cost: the cells under the rectangle's bounding box.
+/// outside as `policy` says). Cost: a pass over the cells under the rectangle's bounding box, and a
+/// separating-axis test (precomputed for the rectangle) for each blocking one.
 inline bool FootprintCollides(const OccupancyGrid& grid, const Footprint& footprint, const Pose2& pose,
                               const CollisionPolicy& policy = CollisionPolicy()) {
   if (grid.empty() || !pose.IsFinite()) return true;
@@ -70,16 +98,29 @@ inline bool FootprintCollides(const OccupancyGrid& grid, const Footprint& footpr
   const int x0 = static_cast<int>(std::floor(min_x)), x1 = static_cast<int>(std::floor(max_x));
   const int y0 = static_cast<int>(std::floor(min_y)), y1 = static_cast<int>(std::floor(max_y));
   const bool outside_blocks = policy.outside_is_occupied;
+  const detail::RectCellTest overlaps(rect);
+  const bool unknown_blocks = policy.unknown_is_occupied;
+  const int w = grid.width(), h = grid.height();
+  // Cells beyond the grid block as the policy says; inside, a row of the grid at a time.
+  auto outside_overlaps = [&](int from, int to, int cy) {
+    for (int cx = from; cx <= to; ++cx) {
+      if (overlaps.Overlaps(cx, cy)) return true;
+    }
+    return false;
+  };
   for (int cy = y0; cy <= y1; ++cy) {
-    for (int cx = x0; cx <= x1; ++cx) {
-      bool blocks;
-      if (!grid.InBounds(cx, cy)) {
-        blocks = outside_blocks;
-      } else {
-        const CellState s = grid.At(cx, cy);
-        blocks = s == CellState::kOccupied || (s == CellState::kUnknown && policy.unknown_is_occupied);
-      }
-      if (blocks && detail::RectOverlapsCell(rect, cx, cy)) return true;
+    if (cy < 0 || cy >= h) {
+      if (outside_blocks && outside_overlaps(x0, x1, cy)) return true;
+      continue;
+    }
+    const int in0 = std::max(x0, 0), in1 = std::min(x1, w - 1);
+    if (outside_blocks && (outside_overlaps(x0, std::min(x1, -1), cy) || outside_overlaps(std::max(x0, w), x1, cy)))
+      return true;
+    const CellState* row = grid.cells().data() + grid.Index(0, cy);
+    for (int cx = in0; cx <= in1; ++cx) {
+      const CellState s = row[cx];
+      const bool blocks = s == CellState::kOccupied || (s == CellState::kUnknown && unknown_blocks);
+      if (blocks && overlaps.Overlaps(cx, cy)) return true;
     }
   }
   return false;
