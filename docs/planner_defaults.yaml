@@ -131,6 +131,7 @@ smoother:
   gradient_tolerance: 1e-10
   parameter_tolerance: 1e-08
   linear_solver: sparse_normal_cholesky
+  trust_region: dogleg
   obstacle_term: squared_field
   obstacle_epsilon: 0.001
   collision_check_step_m: 0

@@ -314,6 +314,8 @@ void VisitSmoother(V& v, O& o) {
   v.Enum("linear_solver", o.linear_solver,
          EnumNames<SmootherLinearSolver>{{SmootherLinearSolver::kSparseNormalCholesky,
                                           SmootherLinearSolver::kDenseNormalCholesky, SmootherLinearSolver::kDenseQr}});
+  v.Enum("trust_region", o.trust_region,
+         EnumNames<SmootherTrustRegion>{{SmootherTrustRegion::kDogleg, SmootherTrustRegion::kLevenbergMarquardt}});
   v.Enum("obstacle_term", o.obstacle_term,
          EnumNames<SmootherObstacleTerm>{{SmootherObstacleTerm::kSquaredField, SmootherObstacleTerm::kLinearField}});
   v("obstacle_epsilon", o.obstacle_epsilon);

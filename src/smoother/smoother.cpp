@@ -208,6 +208,10 @@ double MaxInteriorCurvature(const Path& path) {
   return m;
 }
 
+ceres::TrustRegionStrategyType ToCeres(SmootherTrustRegion t) {
+  return t == SmootherTrustRegion::kLevenbergMarquardt ? ceres::LEVENBERG_MARQUARDT : ceres::DOGLEG;
+}
+
 ceres::LinearSolverType ToCeres(SmootherLinearSolver s) {
   switch (s) {
     case SmootherLinearSolver::kSparseNormalCholesky: return ceres::SPARSE_NORMAL_CHOLESKY;
@@ -252,7 +256,7 @@ struct SolveResult {
 // The solver's curvature hinge is smoothed over +-2 % of kappa_max (si::SmoothHinge): C^1, so
 // that Gauss–Newton sees a point's curvature term before the point crosses kappa_max, and exact
 // outside that band. Measured on BM_Smoother/100 (hybrid A*'s max-steering arcs sit exactly at
-// kappa_max): 79 -> 20 LM iterations, 4.2 -> 1.3 ms, J 0.300 -> 0.298. Wider bands (5 % .. 100 %)
+// kappa_max), with Levenberg–Marquardt: 79 -> 20 iterations, 4.2 -> 1.3 ms, J 0.300 -> 0.298. Wider bands (5 % .. 100 %)
 // were slower on some of the benchmark sizes and, from 30 %, bend the optimum enough that the
 // corridor zig-zag and u_turn tests fail. J, the guard and the summary use the exact hinge.
 constexpr double kCurvatureHingeMargin = 0.02;
@@ -340,7 +344,12 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // Dogleg by default. Measured against Levenberg–Marquardt (docs/performance.md): most steps
+  // on these paths are rejected because they switch curvature hinges on that the linearisation
+  // saw as flat; LM pays a fresh factorisation for each, dogleg only a residual evaluation.
+  // BM_Smoother/50 -17 %, /100 -5 %, J lower on average on BM_Smoother/40..240 and the
+  // scenario paths at 0.15-0.4 m spacing, and every smoother and planner test passes.
+  so.trust_region_strategy_type = ToCeres(o.trust_region);
   so.linear_solver_type = ToCeres(o.linear_solver);
   so.num_threads = 1;
   so.max_num_iterations = o.max_num_iterations;
@@ -351,9 +360,10 @@ SolveResult SolveSegment(const SegmentPoints& start, const Field2D& field, const
   so.parameter_tolerance = o.parameter_tolerance;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  // Levenberg–Marquardt damps with diag(J^T J), which makes its steps invariant to a scaling of
-  // the columns, so Ceres' Jacobi scaling of every Jacobian only costs time (measured: the same
-  // iterations and J on BM_Smoother/40..240, ~2 % faster).
+  // Both strategies scale their steps by diag(J^T J) themselves (LM's damping, dogleg's
+  // region), which makes the steps invariant to a scaling of the columns, so Ceres' Jacobi
+  // scaling of every Jacobian only costs time (measured with LM: the same iterations and J on
+  // BM_Smoother/40..240, ~2 % faster).
   so.jacobi_scaling = false;
   ceres::Solver::Summary cs;
   const Clock::time_point ts = Clock::now();
@@ -372,6 +382,14 @@ const char* ToString(SmootherLinearSolver solver) {
     case SmootherLinearSolver::kSparseNormalCholesky: return "sparse_normal_cholesky";
     case SmootherLinearSolver::kDenseNormalCholesky: return "dense_normal_cholesky";
     case SmootherLinearSolver::kDenseQr: return "dense_qr";
+  }
+  return "invalid";
+}
+
+const char* ToString(SmootherTrustRegion strategy) {
+  switch (strategy) {
+    case SmootherTrustRegion::kDogleg: return "dogleg";
+    case SmootherTrustRegion::kLevenbergMarquardt: return "levenberg_marquardt";
   }
   return "invalid";
 }
@@ -423,6 +441,7 @@ bool Smoother::Options::IsValid(std::string* why) const {
   if (!positive(gradient_tolerance)) return fail("gradient_tolerance must be finite and > 0");
   if (!positive(parameter_tolerance)) return fail("parameter_tolerance must be finite and > 0");
   if (std::string(ToString(linear_solver)) == "invalid") return fail("linear_solver is not a known value");
+  if (std::string(ToString(trust_region)) == "invalid") return fail("trust_region is not a known value");
   if (std::string(ToString(obstacle_term)) == "invalid") return fail("obstacle_term is not a known value");
   if (!positive(obstacle_epsilon)) return fail("obstacle_epsilon must be finite and > 0");
   if (!non_negative(collision_check_step_m)) return fail("collision_check_step_m must be finite and >= 0");

@@ -62,6 +62,7 @@ TEST(SmootherOptions, DefaultsAreValid) {
   EXPECT_DOUBLE_EQ(Smoother::Options().obstacle_weight, 0.5);
   EXPECT_DOUBLE_EQ(Smoother::Options().curvature_weight, 0.3);
   EXPECT_DOUBLE_EQ(Smoother::Options().path_weight, 0.2);
+  EXPECT_EQ(Smoother::Options().trust_region, SmootherTrustRegion::kDogleg);
 }
 
 TEST(SmootherOptions, InvalidFieldsAreNamed) {
@@ -98,6 +99,9 @@ TEST(SmootherOptions, InvalidFieldsAreNamed) {
   o = Smoother::Options();
   o.obstacle_epsilon = 0.0;
   expect_invalid(o, "obstacle_epsilon");
+  o = Smoother::Options();
+  o.trust_region = static_cast<SmootherTrustRegion>(7);
+  expect_invalid(o, "trust_region");
 }
 
 TEST(SmootherStatus, NamesAreDistinct) {
@@ -110,6 +114,8 @@ TEST(SmootherStatus, NamesAreDistinct) {
   std::sort(names.begin(), names.end());
   EXPECT_EQ(std::unique(names.begin(), names.end()), names.end());
   EXPECT_STREQ(ToString(SmootherLinearSolver::kDenseQr), "dense_qr");
+  EXPECT_STREQ(ToString(SmootherTrustRegion::kDogleg), "dogleg");
+  EXPECT_STREQ(ToString(SmootherTrustRegion::kLevenbergMarquardt), "levenberg_marquardt");
 }
 
 TEST(SmootherSummary, StartsAsFailure) {
@@ -381,6 +387,26 @@ TEST(Smoother, EveryLinearSolverReachesTheSameCost) {
     if (reference < 0.0) reference = summary.final_cost.total();
     EXPECT_NEAR(summary.final_cost.total(), reference, 0.05 * reference + 1e-3) << ToString(s);
     EXPECT_GE(FractionWithin(out, 1.05 * MakeSmoother().max_curvature()), 0.98) << ToString(s);
+  }
+}
+
+// Both trust-region strategies smooth the zig-zag to a path that passes the checks, with a
+// cost far below the input's and within a few per cent of each other.
+TEST(Smoother, BothTrustRegionStrategiesReachTheSameCost) {
+  CorridorWorld world;
+  const Path input = PathThrough(ZigZag(2.0, 10.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
+  double reference = -1.0;
+  for (SmootherTrustRegion t : {SmootherTrustRegion::kDogleg, SmootherTrustRegion::kLevenbergMarquardt}) {
+    Smoother::Options o = TestOptions();
+    o.trust_region = t;
+    Smoother::Summary summary;
+    const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
+    ASSERT_EQ(summary.status, SmootherStatus::kSmoothed) << ToString(t) << ": " << summary.BriefReport();
+    EXPECT_LT(summary.final_cost.total(), 0.1 * summary.initial_cost.total()) << ToString(t);
+    if (reference < 0.0) reference = summary.final_cost.total();
+    EXPECT_NEAR(summary.final_cost.total(), reference, 0.05 * reference + 1e-3) << ToString(t);
+    EXPECT_GE(FractionWithin(out, 1.05 * MakeSmoother().max_curvature()), 0.98) << ToString(t);
+    EXPECT_GE(MinClearance(out, world.clearance), MinClearance(input, world.clearance)) << ToString(t);
   }
 }
 

@@ -14,7 +14,7 @@
 
 namespace rteb {
 
-/// The sparse linear solver Ceres uses inside each Levenberg–Marquardt step of the smoother.
+/// The linear solver Ceres uses for each step of the smoother.
 /// The problem is banded (every residual touches at most three consecutive points), so the
 /// sparse normal-equations Cholesky is the default; the dense solvers are there for comparison.
 enum class SmootherLinearSolver : std::uint8_t {
@@ -29,10 +29,25 @@ enum class SmootherLinearSolver : std::uint8_t {
 /// Name of a linear solver choice, e.g. "sparse_normal_cholesky".
 RTEB_SMOOTHER_EXPORT const char* ToString(SmootherLinearSolver solver);
 
+/// The trust-region strategy of the smoother's Ceres solve (see docs/smoother.md).
+enum class SmootherTrustRegion : std::uint8_t {
+  /// Ceres DOGLEG (Powell's dogleg). A rejected step only shrinks the region and recombines the
+  /// Gauss–Newton and steepest-descent steps of the same linearisation, so it costs a residual
+  /// evaluation but no linear solve; on the smoother's stiff curvature hinges most steps are
+  /// rejected. Default.
+  kDogleg,
+  /// Ceres LEVENBERG_MARQUARDT (Marquardt's diag(J^T J) damping): every step, accepted or not,
+  /// factorises the damped normal equations afresh.
+  kLevenbergMarquardt,
+};
+
+/// Name of a trust-region strategy, e.g. "dogleg".
+RTEB_SMOOTHER_EXPORT const char* ToString(SmootherTrustRegion strategy);
+
 /// How the obstacle term J_obs is built from the Voronoi field F_v (see docs/smoother.md).
 enum class SmootherObstacleTerm : std::uint8_t {
   /// J_obs = sum F_v^2 (residual F_v). Gauss–Newton steps land on the Voronoi edges, where F_v
-  /// has its V-shaped zero, so Levenberg–Marquardt converges in a few iterations. Default.
+  /// has its V-shaped zero, so the solve converges in a few iterations. Default.
   kSquaredField,
   /// J_obs = sum F_v, the paper's literal form (residual sqrt(F_v + eps), exact value up to a
   /// constant and exact gradient). Gauss–Newton steps overshoot the V-shaped zero at the
@@ -98,7 +113,7 @@ struct SmootherCost {
 ///       + lambda_path * sum ||Delta_{p+1} - Delta_p||^2
 ///
 /// with F_v the Voronoi field, kappa_p = dtheta_p / ||Delta_p|| the discrete curvature and
-/// Delta_p the segment vectors, solved with Ceres (Levenberg–Marquardt, analytic Jacobians),
+/// Delta_p the segment vectors, solved with Ceres (dogleg trust region, analytic Jacobians),
 /// one problem per same-direction segment. Headings are then recomputed from the smoothed
 /// positions, keeping each pose's driving direction (reverse poses face against the motion).
 ///
@@ -147,7 +162,7 @@ class RTEB_SMOOTHER_EXPORT Smoother {
     double curvature_weight_growth = 10.0;
     int max_curvature_weight_increases = 3;
 
-    /// Largest number of Levenberg–Marquardt iterations per segment and solve (>= 1). (25 would
+    /// Largest number of Ceres iterations (accepted and rejected steps) per segment and solve (>= 1). (25 would
     /// make BM_Smoother/50 0.90 ms instead of 1.6 ms, docs/performance.md; the default is bound
     /// to the planner's documented defaults, so it stays 50 until those change with it.)
     int max_num_iterations = 50;
@@ -155,7 +170,7 @@ class RTEB_SMOOTHER_EXPORT Smoother {
     /// solved after the budget is spent stay unsmoothed.
     double max_solver_time_s = 0.05;
     /// Ceres' initial trust-region radius (> 0; Ceres' own default is 1e4). A modest first
-    /// region keeps Levenberg–Marquardt from jumping, on a badly kinked input, to some distant
+    /// region keeps the solve from jumping, on a badly kinked input, to some distant
     /// smooth curve that J (flat along gentle bends) cannot tell from the nearby one.
     double initial_trust_region_radius = 10.0;
     /// Ceres' relative function tolerance (> 0): stop when the cost changes by less than this
@@ -165,8 +180,10 @@ class RTEB_SMOOTHER_EXPORT Smoother {
     double gradient_tolerance = 1e-10;
     /// Ceres' relative step tolerance (> 0).
     double parameter_tolerance = 1e-8;
-    /// Linear solver of each Levenberg–Marquardt step.
+    /// Linear solver of each step.
     SmootherLinearSolver linear_solver = SmootherLinearSolver::kSparseNormalCholesky;
+    /// Trust-region strategy: dogleg (default) or Levenberg–Marquardt.
+    SmootherTrustRegion trust_region = SmootherTrustRegion::kDogleg;
 
     /// The form of J_obs: sum F_v^2 (default, converges fast) or the paper's sum F_v.
     SmootherObstacleTerm obstacle_term = SmootherObstacleTerm::kSquaredField;
