@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -310,6 +312,23 @@ double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient)
     for (int k = 0; k < 4; ++k) {
       col[k] = static_cast<std::size_t>(std::clamp(i0 - 1 + k, -1, m.w) + 1);
       row_offset[k] = static_cast<std::size_t>(std::clamp(j0 - 1 + k, -1, m.h) + 1) * ustride;
+    }
+  }
+  // Where all 16 samples of the Voronoi field are +0 (beyond d_obs_max from every obstacle:
+  // most of free space) the value and the gradient are 0 without the interpolation.
+  if (!distance) {
+    std::uint32_t any_bits = 0;
+    for (int r = 0; r < 4; ++r) {
+      const float* row = data + row_offset[r];
+      for (int k = 0; k < 4; ++k) {
+        std::uint32_t bits;
+        std::memcpy(&bits, row + col[k], sizeof bits);
+        any_bits |= bits;
+      }
+    }
+    if (any_bits == 0) {
+      if (gradient != nullptr) gradient->setZero();
+      return 0.0;
     }
   }
   double value = 0.0, du = 0.0, dv = 0.0;
