@@ -69,6 +69,31 @@ TEST(DistanceMapField, GradientsMatchFiniteDifferences) {
   }
 }
 
+// Beyond d_obs_max the Voronoi field is exactly 0 with a zero gradient (the lookup skips the
+// interpolation there); walking out of an obstacle's reach, it falls continuously to that 0.
+TEST(DistanceMapField, VoronoiFieldFallsContinuouslyToAnExactZero) {
+  OccupancyGrid g(100, 100, 0.1);
+  for (int y = 45; y < 55; ++y)
+    for (int x = 20; x < 24; ++x) g.Set(x, y, CellState::kOccupied);
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(g).ok());
+  double previous = map.VoronoiField()(2.45, 5.0);
+  EXPECT_GT(previous, 0.0);
+  int zeros = 0;
+  for (double x = 2.45; x < 8.0; x += 0.01) {
+    Eigen::Vector2d grad;
+    const double f = map.VoronoiField().Evaluate(x, 5.0, &grad);
+    EXPECT_LT(std::abs(f - previous), 0.02) << x;  // no jump where the shortcut starts
+    previous = f;
+    if (x > 2.4 + 2.0 + 0.3) {  // every sample of the 4x4 support is beyond d_obs_max
+      EXPECT_EQ(f, 0.0) << x;
+      EXPECT_EQ(grad.norm(), 0.0) << x;
+      ++zeros;
+    }
+  }
+  EXPECT_GT(zeros, 200);
+}
+
 TEST(DistanceMapField, ContinuousAcrossTheMapBorder) {
   const OccupancyGrid g = RandomBlocks(40, 0.2, 9, 2, 6, 0.1);
   for (OutsideMapPolicy policy : {OutsideMapPolicy::kFree, OutsideMapPolicy::kWall}) {
