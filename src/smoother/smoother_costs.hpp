@@ -180,9 +180,16 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
     double dtheta = 0.0, len = 0.0;
     const bool defined = lu >= kMinSegmentLength && lv >= kMinSegmentLength;
     if (defined) {
-      dtheta = TurnAngle(u, v);
       len = 0.5 * (lu + lv);
-      hinge = SmoothHinge(std::abs(dtheta) / len - kappa_max_, margin_, &slope);
+      // |dtheta| <= tan |dtheta| = |u x v| / (u . v) while u . v > 0, so a turn whose tangent
+      // stays below the hinge's flat part (with a 0.1 % margin for rounding) has residual and
+      // slope 0 without the atan2: most points of a path are well inside the curvature limit.
+      const double cross = u.x() * v.y() - u.y() * v.x(), dot = u.dot(v);
+      const double flat_turn = 0.999 * (kappa_max_ - margin_) * len;
+      if (!(dot > 0.0 && flat_turn > 0.0 && std::abs(cross) <= flat_turn * dot)) {
+        dtheta = TurnAngle(u, v);
+        hinge = SmoothHinge(std::abs(dtheta) / len - kappa_max_, margin_, &slope);
+      }
     }
     residuals[0] = scale_ * hinge;
     if (jacobians == nullptr) return true;

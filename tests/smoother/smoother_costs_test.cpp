@@ -161,6 +161,47 @@ TEST(SmootherCosts, CurvatureResidualIsScaledHinge) {
   EXPECT_EQ(r, 0.0);
 }
 
+// The curvature cost skips the turn angle's atan2 where a bound shows the hinge flat; its
+// residual must still be exactly the hinge of the exact angle, and its slope zero there, for
+// turns on both sides of the threshold and with and without the smoothing band.
+TEST(SmootherCosts, CurvatureShortcutKeepsTheExactHinge) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> len(0.05, 0.6), scale(0.8, 1.2), heading(-kPi, kPi), sign(-1.0, 1.0);
+  const double kappa_max = 0.6;
+  int flat = 0, active = 0;
+  for (const double margin : {0.0, 0.012}) {
+    const si::CurvatureCost cost(0.3, kappa_max, margin);
+    for (int k = 0; k < 4000; ++k) {
+      const double lu = len(rng), lv = len(rng), a = heading(rng);
+      // Turn angles around the hinge's flat edge, (kappa_max - margin) * mean length.
+      const double turn = (sign(rng) < 0.0 ? -1.0 : 1.0) * scale(rng) * (kappa_max - margin) * 0.5 * (lu + lv);
+      double p0[2] = {0.3, -0.2};
+      double p1[2] = {p0[0] + lu * std::cos(a), p0[1] + lu * std::sin(a)};
+      double p2[2] = {p1[0] + lv * std::cos(a + turn), p1[1] + lv * std::sin(a + turn)};
+      const double* params[] = {p0, p1, p2};
+      double r = 0.0, j0[2], j1[2], j2[2];
+      double* jac[] = {j0, j1, j2};
+      ASSERT_TRUE(cost.Evaluate(params, &r, jac));
+      const Eigen::Vector2d u(p1[0] - p0[0], p1[1] - p0[1]), v(p2[0] - p1[0], p2[1] - p1[1]);
+      double slope = 0.0;
+      const double hinge =
+          si::SmoothHinge(std::abs(si::TurnAngle(u, v)) / (0.5 * (u.norm() + v.norm())) - kappa_max, margin, &slope);
+      ASSERT_EQ(r, std::sqrt(2.0 * 0.3) * hinge) << k;
+      if (slope == 0.0) {
+        ++flat;
+        for (const double* j : {j0, j1, j2}) {
+          ASSERT_EQ(j[0], 0.0);
+          ASSERT_EQ(j[1], 0.0);
+        }
+      } else {
+        ++active;
+      }
+    }
+  }
+  EXPECT_GT(flat, 1000);
+  EXPECT_GT(active, 1000);
+}
+
 TEST(SmootherCosts, EndHeadingJacobianMatchesNumericAtBothEnds) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
