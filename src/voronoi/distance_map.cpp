@@ -294,9 +294,6 @@ double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient)
   const double fv = std::floor(v);
   const int i0 = static_cast<int>(fu);
   const int j0 = static_cast<int>(fv);
-  double wx[4], dwx[4], wy[4], dwy[4];
-  CubicWeights(u - fu, wx, dwx);
-  CubicWeights(v - fv, wy, dwy);
   // The 4 x 4 samples i0 - 1 .. i0 + 2, j0 - 1 .. j0 + 2, in padded indices (+1; the ring is
   // -1 and w / h). Inside the padded grid (almost every lookup) they are contiguous rows;
   // nearer the edge each index clamps to the ring.
@@ -331,6 +328,9 @@ double MapFieldView::Evaluate(double x_m, double y_m, Eigen::Vector2d* gradient)
       return 0.0;
     }
   }
+  double wx[4], dwx[4], wy[4], dwy[4];
+  CubicWeights(u - fu, wx, dwx);
+  CubicWeights(v - fv, wy, dwy);
   double value = 0.0, du = 0.0, dv = 0.0;
   for (int r = 0; r < 4; ++r) {
     const float* row = data + row_offset[r];
