@@ -209,7 +209,11 @@ double MaxInteriorCurvature(const Path& path) {
 }
 
 ceres::TrustRegionStrategyType ToCeres(SmootherTrustRegion t) {
-  return t == SmootherTrustRegion::kLevenbergMarquardt ? ceres::LEVENBERG_MARQUARDT : ceres::DOGLEG;
+  switch (t) {
+    case SmootherTrustRegion::kDogleg: return ceres::DOGLEG;
+    case SmootherTrustRegion::kLevenbergMarquardt: return ceres::LEVENBERG_MARQUARDT;
+  }
+  return ceres::DOGLEG;
 }
 
 ceres::LinearSolverType ToCeres(SmootherLinearSolver s) {
@@ -256,9 +260,10 @@ struct SolveResult {
 // The solver's curvature hinge is smoothed over +-2 % of kappa_max (si::SmoothHinge): C^1, so
 // that Gauss–Newton sees a point's curvature term before the point crosses kappa_max, and exact
 // outside that band. Measured on BM_Smoother/100 (hybrid A*'s max-steering arcs sit exactly at
-// kappa_max), with Levenberg–Marquardt: 79 -> 20 iterations, 4.2 -> 1.3 ms, J 0.300 -> 0.298. Wider bands (5 % .. 100 %)
-// were slower on some of the benchmark sizes and, from 30 %, bend the optimum enough that the
-// corridor zig-zag and u_turn tests fail. J, the guard and the summary use the exact hinge.
+// kappa_max), with Levenberg–Marquardt: 79 -> 20 iterations, 4.2 -> 1.3 ms, J 0.300 -> 0.298.
+// Wider bands (5 % .. 100 %) were slower on some of the benchmark sizes and, from 30 %, bend the
+// optimum enough that the corridor zig-zag and u_turn tests fail. J, the guard and the summary
+// use the exact hinge.
 constexpr double kCurvatureHingeMargin = 0.02;
 
 // Consecutive free points per Ceres parameter block (see si::GroupedPointCost). Measured on

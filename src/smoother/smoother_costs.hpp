@@ -182,10 +182,12 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
     if (defined) {
       len = 0.5 * (lu + lv);
       // |dtheta| <= tan |dtheta| = |u x v| / (u . v) while u . v > 0, so a turn whose tangent
-      // stays below the hinge's flat part (with a 0.1 % margin for rounding) has residual and
-      // slope 0 without the atan2: most points of a path are well inside the curvature limit.
+      // stays below the hinge's flat part (with a 0.1 % margin for rounding, ample unless
+      // kappa_max - margin is within ~1e-13 of 0) has residual and slope 0 without the atan2:
+      // most points of a path are well inside the curvature limit. A margin <= 0 is the exact
+      // hinge, flat up to kappa_max.
       const double cross = u.x() * v.y() - u.y() * v.x(), dot = u.dot(v);
-      const double flat_turn = 0.999 * (kappa_max_ - margin_) * len;
+      const double flat_turn = 0.999 * (kappa_max_ - std::max(margin_, 0.0)) * len;
       if (!(dot > 0.0 && flat_turn > 0.0 && std::abs(cross) <= flat_turn * dot)) {
         dtheta = TurnAngle(u, v);
         hinge = SmoothHinge(std::abs(dtheta) / len - kappa_max_, margin_, &slope);

@@ -58,7 +58,8 @@ TEST(RectCellTest, AgreesWithTheReferenceSeparatingAxisTest) {
   for (int trial = 0; trial < 600; ++trial) {
     std::array<Eigen::Vector2d, 4> rect;
     if (trial % 3 == 0) {
-      rect = Footprint{1.0 * (1 + trial % 2), 1.0, 2.0}.Corners(Pose2(whole(rng), whole(rng), 0.5 * kPi * quarter(rng)));
+      const Pose2 on_lattice(whole(rng), whole(rng), 0.5 * kPi * quarter(rng));
+      rect = Footprint{1.0 * (1 + trial % 2), 1.0, 2.0}.Corners(on_lattice);
     } else if (trial % 3 == 1) {
       rect = Footprint{len(rng), len(rng), len(rng)}.Corners(Pose2(pos(rng), pos(rng), ang(rng)));
     } else {
@@ -82,7 +83,8 @@ TEST(RectCellTest, AgreesWithTheReferenceSeparatingAxisTest) {
 }
 
 // Reference: the reference test on every cell of the rectangle's bounding box.
-bool BoundingBoxCollides(const OccupancyGrid& g, const Footprint& fp, const Pose2& pose, const CollisionPolicy& policy) {
+bool BoundingBoxCollides(const OccupancyGrid& g, const Footprint& fp, const Pose2& pose,
+                         const CollisionPolicy& policy) {
   std::array<Eigen::Vector2d, 4> rect = fp.Corners(pose);
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
   for (auto& p : rect) {
@@ -112,14 +114,18 @@ TEST(FootprintCollides, AgreesWithTheBoundingBoxReference) {
   int collisions = 0, checks = 0;
   for (int trial = 0; trial < 600; ++trial) {
     const Pose2 origin = trial % 3 == 0 ? Pose2(0.3, -0.2, 0.4) : Pose2();
-    OccupancyGrid g(30, 30, 0.1, origin);
+    // Every fifth grid is 5 x 5 cells, narrower than the footprint: rows whose span leaves the
+    // grid on both sides.
+    const int side = trial % 5 == 0 ? 5 : 30;
+    OccupancyGrid g(side, side, 0.1, origin);
     std::bernoulli_distribution occupied(0.02), unknown(0.02);
-    for (int y = 0; y < 30; ++y)
-      for (int x = 0; x < 30; ++x) {
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
         if (occupied(rng)) g.Set(x, y, CellState::kOccupied);
         else if (unknown(rng)) g.Set(x, y, CellState::kUnknown);
       }
-    const Pose2 pose = origin * Pose2(pos(rng), pos(rng), ang(rng));
+    const Pose2 pose = origin * (side == 5 ? Pose2(0.25 + 0.1 * pos(rng), 0.25 + 0.1 * pos(rng), ang(rng))
+                                           : Pose2(pos(rng), pos(rng), ang(rng)));
     for (const bool unknown_blocks : {false, true}) {
       for (const bool outside_blocks : {false, true}) {
         CollisionPolicy policy;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -167,14 +168,18 @@ TEST(SmootherCosts, CurvatureResidualIsScaledHinge) {
 TEST(SmootherCosts, CurvatureShortcutKeepsTheExactHinge) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> len(0.05, 0.6), scale(0.8, 1.2), heading(-kPi, kPi), sign(-1.0, 1.0);
-  const double kappa_max = 0.6;
   int flat = 0, active = 0;
-  for (const double margin : {0.0, 0.012}) {
+  // kappa_max 0.6 keeps the turns below 0.5 rad; 6.0 takes them past 90 degrees, where the
+  // tangent bound no longer applies; a margin at or above kappa_max leaves no flat part to skip.
+  for (const auto& [kappa_max, margin] : {std::pair{0.6, 0.0}, std::pair{0.6, 0.012}, std::pair{6.0, 0.12},
+                                          std::pair{0.6, 0.6}, std::pair{0.6, -0.05}}) {
     const si::CurvatureCost cost(0.3, kappa_max, margin);
     for (int k = 0; k < 4000; ++k) {
       const double lu = len(rng), lv = len(rng), a = heading(rng);
-      // Turn angles around the hinge's flat edge, (kappa_max - margin) * mean length.
-      const double turn = (sign(rng) < 0.0 ? -1.0 : 1.0) * scale(rng) * (kappa_max - margin) * 0.5 * (lu + lv);
+      // Turn angles around the hinge's flat edge, (kappa_max - margin) * mean length (kappa_max
+      // itself where the band is wider than kappa_max or negative), below pi.
+      const double edge = margin > 0.0 && margin < kappa_max ? kappa_max - margin : kappa_max;
+      const double turn = (sign(rng) < 0.0 ? -1.0 : 1.0) * std::min(3.1, scale(rng) * edge * 0.5 * (lu + lv));
       double p0[2] = {0.3, -0.2};
       double p1[2] = {p0[0] + lu * std::cos(a), p0[1] + lu * std::sin(a)};
       double p2[2] = {p1[0] + lv * std::cos(a + turn), p1[1] + lv * std::sin(a + turn)};

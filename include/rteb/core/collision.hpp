@@ -25,7 +25,9 @@ namespace detail {
 // Separating-axis test between one rectangle (corners in grid units, in order) and unit cells
 // [cx, cx+1] x [cy, cy+1], with everything about the rectangle computed once: its bounding box
 // (the grid axes) and its extent along its own two edge directions, on which a cell's extent is
-// its corner's projection plus fixed offsets. Touching (overlap below 1e-9 cells) does not count.
+// its corner's projection plus fixed offsets (the same test as projecting the cell's four
+// corners, up to rounding at the 1e-9 tolerance). Touching (overlap below 1e-9 cells) does not
+// count.
 class RectCellTest {
  public:
   explicit RectCellTest(const std::array<Eigen::Vector2d, 4>& rect) {

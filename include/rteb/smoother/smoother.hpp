@@ -162,9 +162,10 @@ class RTEB_SMOOTHER_EXPORT Smoother {
     double curvature_weight_growth = 10.0;
     int max_curvature_weight_increases = 3;
 
-    /// Largest number of Ceres iterations (accepted and rejected steps) per segment and solve (>= 1). (25 would
-    /// make BM_Smoother/50 0.90 ms instead of 1.6 ms, docs/performance.md; the default is bound
-    /// to the planner's documented defaults, so it stays 50 until those change with it.)
+    /// Largest number of Ceres iterations (accepted and rejected steps) per segment and solve
+    /// (>= 1). (With Levenberg–Marquardt, 25 made BM_Smoother/50 0.90 ms instead of 1.6 ms,
+    /// docs/performance.md; the default is bound to the planner's documented defaults, so it
+    /// stays 50 until those change with it.)
     int max_num_iterations = 50;
     /// Wall-clock budget of all Ceres solves of one Smooth call, seconds (> 0). Segments
     /// solved after the budget is spent stay unsmoothed.
