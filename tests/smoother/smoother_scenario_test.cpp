@@ -3,6 +3,7 @@
 // weights, resampling to 0.3 m), as the planner runs it.
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -114,6 +115,30 @@ void ExpectCommonProperties(const Outcome& o) {
   EXPECT_LT(o.summary.final_cost.total(), o.summary.initial_cost.total());
 }
 
+// Prints the world's row of the "Measured effect" table in docs/smoother.md: points, minimum and
+// mean clearance, largest interior |kappa|, the share of interior points within 1.05 kappa_max,
+// and J, each before (the input resampled to the solver's spacing) -> after.
+void PrintTableRow(const std::string& name, const Outcome& o) {
+  const Field2D& clearance = o.plan.map->DistanceField();
+  auto curvature = [&o](const Path& p, double* max_kappa, double* within_share) {
+    const std::vector<double> k = DiscreteCurvature(p);
+    int within = 0;
+    *max_kappa = 0.0;
+    for (std::size_t i = 1; i + 1 < k.size(); ++i) {
+      *max_kappa = std::max(*max_kappa, k[i]);
+      within += k[i] <= 1.05 * o.max_curvature;
+    }
+    *within_share = 100.0 * within / static_cast<double>(k.size() - 2);
+  };
+  const Stats a = ClearanceStats(o.resampled, clearance), b = ClearanceStats(o.smoothed, clearance);
+  double ka, kb, wa, wb;
+  curvature(o.resampled, &ka, &wa);
+  curvature(o.smoothed, &kb, &wb);
+  std::printf("| %s | %zu | %.3f → %.3f | %.3f → %.3f | %.3f → %.3f | %.0f %% → %.0f %% | %.4g → %.4g |\n",
+              name.c_str(), o.smoothed.size(), a.min_clearance, b.min_clearance, a.mean_clearance,
+              b.mean_clearance, ka, kb, wa, wb, o.summary.initial_cost.total(), o.summary.final_cost.total());
+}
+
 class SmootherScenario : public ::testing::TestWithParam<std::string> {};
 
 testing::Scenario ByName(const std::string& name) {
@@ -127,6 +152,7 @@ TEST_P(SmootherScenario, KeepsTheGuaranteesOnHybridAStarPaths) {
   const Outcome o = SmoothScenario(ByName(GetParam()));
   ASSERT_TRUE(o.plan.ok) << o.plan.message;
   ExpectCommonProperties(o);
+  PrintTableRow(GetParam(), o);
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, SmootherScenario,
