@@ -189,7 +189,7 @@ class CurvatureCost final : public ceres::SizedCostFunction<1, 2, 2, 2> {
       const double cross = u.x() * v.y() - u.y() * v.x(), dot = u.dot(v);
       const double flat_turn = 0.999 * (kappa_max_ - std::max(margin_, 0.0)) * len;
       if (!(dot > 0.0 && flat_turn > 0.0 && std::abs(cross) <= flat_turn * dot)) {
-        dtheta = TurnAngle(u, v);
+        dtheta = std::atan2(cross, dot);  // TurnAngle(u, v), from the products above
         hinge = SmoothHinge(std::abs(dtheta) / len - kappa_max_, margin_, &slope);
       }
     }

@@ -49,7 +49,7 @@ struct DistanceMap::Impl {
   int stride = 0;
   double res = 1.0;
   Pose2 origin;
-  double origin_cos = 1.0;  // of origin.theta(), for the field lookups
+  double origin_cos = 1.0;  // of origin.theta(), for the field lookups and RefreshCache
   double origin_sin = 0.0;
   std::string frame_id = "map";
   bool wall = false;
@@ -411,8 +411,8 @@ void DistanceMap::RefreshCache() {
   origin_ = m.origin;
   origin_x_ = m.origin.x();
   origin_y_ = m.origin.y();
-  cos_ = std::cos(m.origin.theta());
-  sin_ = std::sin(m.origin.theta());
+  cos_ = m.origin_cos;
+  sin_ = m.origin_sin;
   frame_id_ = m.frame_id;
 }
 

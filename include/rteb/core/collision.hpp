@@ -73,12 +73,6 @@ class RectCellTest {
   std::array<double, 2> cell_lo_{}, cell_hi_{};
 };
 
-// Separating-axis test between a rectangle (corners in grid units, in order) and the unit cell
-// [cx, cx+1] x [cy, cy+1]. Touching (overlap below 1e-9 cells) does not count.
-inline bool RectOverlapsCell(const std::array<Eigen::Vector2d, 4>& rect, int cx, int cy) {
-  return RectCellTest(rect).Overlaps(cx, cy);
-}
-
 }  // namespace detail
 
 /// Exact check of the footprint rectangle at `pose` (in the grid's frame) against the grid:
