@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -370,44 +371,54 @@ TEST(Smoother, TinyTimeBudgetStillGivesAUsablePath) {
   EXPECT_LE(summary.final_cost.total(), summary.initial_cost.total());
 }
 
-// J is flat along gentle bends, so the solvers may stop at slightly different points; they must
-// agree on the cost and each give a path that passes the checks.
-TEST(Smoother, EveryLinearSolverReachesTheSameCost) {
+// Smooths the corridor zig-zag with each of `variants` (a name and the options); each must come
+// back smoothed with a cost far below the input's, within a few per cent of the first variant's,
+// and with |kappa| <= 1.05 kappa_max at >= 98 % of its points; `check` adds what a test asks more
+// of the output.
+template <typename Check>
+void ExpectVariantsReachTheSameCost(const std::vector<std::pair<std::string, Smoother::Options>>& variants,
+                                    Check check) {
   CorridorWorld world;
   const Path input = PathThrough(ZigZag(2.0, 10.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
   double reference = -1.0;
+  for (const auto& [name, o] : variants) {
+    Smoother::Summary summary;
+    const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
+    ASSERT_EQ(summary.status, SmootherStatus::kSmoothed) << name << ": " << summary.BriefReport();
+    EXPECT_LT(summary.final_cost.total(), 0.1 * summary.initial_cost.total()) << name;
+    if (reference < 0.0) reference = summary.final_cost.total();
+    EXPECT_NEAR(summary.final_cost.total(), reference, 0.05 * reference + 1e-3) << name;
+    EXPECT_GE(FractionWithin(out, 1.05 * MakeSmoother().max_curvature()), 0.98) << name;
+    check(name, input, out, world);
+  }
+}
+
+// J is flat along gentle bends, so the solvers may stop at slightly different points; they must
+// agree on the cost and each give a path that passes the checks.
+TEST(Smoother, EveryLinearSolverReachesTheSameCost) {
+  std::vector<std::pair<std::string, Smoother::Options>> variants;
   for (SmootherLinearSolver s : {SmootherLinearSolver::kSparseNormalCholesky,
                                  SmootherLinearSolver::kDenseNormalCholesky, SmootherLinearSolver::kDenseQr}) {
     Smoother::Options o = TestOptions();
     o.linear_solver = s;
-    Smoother::Summary summary;
-    const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
-    ASSERT_EQ(summary.status, SmootherStatus::kSmoothed) << ToString(s) << ": " << summary.BriefReport();
-    EXPECT_LT(summary.final_cost.total(), 0.1 * summary.initial_cost.total()) << ToString(s);
-    if (reference < 0.0) reference = summary.final_cost.total();
-    EXPECT_NEAR(summary.final_cost.total(), reference, 0.05 * reference + 1e-3) << ToString(s);
-    EXPECT_GE(FractionWithin(out, 1.05 * MakeSmoother().max_curvature()), 0.98) << ToString(s);
+    variants.emplace_back(ToString(s), o);
   }
+  ExpectVariantsReachTheSameCost(variants, [](const std::string&, const Path&, const Path&, const CorridorWorld&) {});
 }
 
 // Both trust-region strategies smooth the zig-zag to a path that passes the checks, with a
 // cost far below the input's and within a few per cent of each other.
 TEST(Smoother, BothTrustRegionStrategiesReachTheSameCost) {
-  CorridorWorld world;
-  const Path input = PathThrough(ZigZag(2.0, 10.0, 0.25, 3.0, 0.5, 4.0), Direction::kForward);
-  double reference = -1.0;
+  std::vector<std::pair<std::string, Smoother::Options>> variants;
   for (SmootherTrustRegion t : {SmootherTrustRegion::kDogleg, SmootherTrustRegion::kLevenbergMarquardt}) {
     Smoother::Options o = TestOptions();
     o.trust_region = t;
-    Smoother::Summary summary;
-    const Path out = MakeSmoother(o).Smooth(input, world.voronoi, world.clearance, world.grid, &summary);
-    ASSERT_EQ(summary.status, SmootherStatus::kSmoothed) << ToString(t) << ": " << summary.BriefReport();
-    EXPECT_LT(summary.final_cost.total(), 0.1 * summary.initial_cost.total()) << ToString(t);
-    if (reference < 0.0) reference = summary.final_cost.total();
-    EXPECT_NEAR(summary.final_cost.total(), reference, 0.05 * reference + 1e-3) << ToString(t);
-    EXPECT_GE(FractionWithin(out, 1.05 * MakeSmoother().max_curvature()), 0.98) << ToString(t);
-    EXPECT_GE(MinClearance(out, world.clearance), MinClearance(input, world.clearance)) << ToString(t);
+    variants.emplace_back(ToString(t), o);
   }
+  ExpectVariantsReachTheSameCost(
+      variants, [](const std::string& name, const Path& input, const Path& out, const CorridorWorld& world) {
+        EXPECT_GE(MinClearance(out, world.clearance), MinClearance(input, world.clearance)) << name;
+      });
 }
 
 }  // namespace
