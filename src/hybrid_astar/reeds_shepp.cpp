@@ -23,6 +23,12 @@ using Type = ReedsSheppSegmentType;
 constexpr double kEps = 1e-10;
 constexpr double kHalfPi = kPi / 2.0;
 
+// sin(phi) and cos(phi) of a formula's phi, computed once per symmetry instead of in every
+// formula.
+struct SinCos {
+  double sin, cos;
+};
+
 // A word with unit turning radius: letters and signed lengths (radians for arcs).
 struct UnitWord {
   std::array<ReedsSheppSegment, 5> seg{};
@@ -36,9 +42,9 @@ void Polar(double x, double y, double* r, double* theta) {
 }
 
 // ---- Formula 8.1: L+ S+ L+ ----
-bool LpSpLp(double x, double y, double phi, UnitWord* w) {
+bool LpSpLp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   double u, t;
-  Polar(x - std::sin(phi), y - 1.0 + std::cos(phi), &u, &t);
+  Polar(x - sc.sin, y - 1.0 + sc.cos, &u, &t);
   if (t < -kEps) return false;
   const double v = WrapAngle(phi - t);
   if (v < -kEps) return false;
@@ -49,9 +55,9 @@ bool LpSpLp(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.2: L+ S+ R+ ----
-bool LpSpRp(double x, double y, double phi, UnitWord* w) {
+bool LpSpRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   double r1, t1;
-  Polar(x + std::sin(phi), y - 1.0 - std::cos(phi), &r1, &t1);
+  Polar(x + sc.sin, y - 1.0 - sc.cos, &r1, &t1);
   const double r1sq = r1 * r1;
   if (r1sq < 4.0) return false;
   const double u = std::sqrt(r1sq - 4.0);
@@ -65,9 +71,9 @@ bool LpSpRp(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.3: L+ R- L (C|C|C and C|CC, the sign of the last arc free) ----
-bool LpRmL(double x, double y, double phi, UnitWord* w) {
+bool LpRmL(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   double r, theta;
-  Polar(x - std::sin(phi), y - 1.0 + std::cos(phi), &r, &theta);
+  Polar(x - sc.sin, y - 1.0 + sc.cos, &r, &theta);
   if (r > 4.0) return false;
   const double u = -2.0 * std::asin(0.25 * r);
   const double t = WrapAngle(theta + 0.5 * u + kPi);
@@ -91,8 +97,8 @@ void TauOmega(double u, double v, double xi, double eta, double phi, double* tau
 }
 
 // ---- Formula 8.7: L+ R+u L-u R- (CCu|CuC) ----
-bool LpRupLumRm(double x, double y, double phi, UnitWord* w) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+bool LpRupLumRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
+  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
   const double rho = 0.25 * (2.0 + std::hypot(xi, eta));
   if (rho > 1.0) return false;
   const double u = std::acos(rho);
@@ -107,8 +113,8 @@ bool LpRupLumRm(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.8: L+ R-u L-u R+ (C|CuCu|C) ----
-bool LpRumLumRp(double x, double y, double phi, UnitWord* w) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+bool LpRumLumRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
+  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
   const double rho = (20.0 - xi * xi - eta * eta) / 16.0;
   if (rho < 0.0 || rho > 1.0) return false;
   const double u = -std::acos(rho);
@@ -124,9 +130,9 @@ bool LpRumLumRp(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.9: L+ R-pi/2 S- L- (C|C pi/2 S C) ----
-bool LpRmSmLm(double x, double y, double phi, UnitWord* w) {
+bool LpRmSmLm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   double rho, theta;
-  Polar(x - std::sin(phi), y - 1.0 + std::cos(phi), &rho, &theta);
+  Polar(x - sc.sin, y - 1.0 + sc.cos, &rho, &theta);
   if (rho < 2.0) return false;
   const double r = std::sqrt(rho * rho - 4.0);
   const double u = 2.0 - r;
@@ -141,8 +147,8 @@ bool LpRmSmLm(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.10: L+ R-pi/2 S- R- (C|C pi/2 S C) ----
-bool LpRmSmRm(double x, double y, double phi, UnitWord* w) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+bool LpRmSmRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
+  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
   double rho, theta;
   Polar(-eta, xi, &rho, &theta);
   if (rho < 2.0) return false;
@@ -158,8 +164,8 @@ bool LpRmSmRm(double x, double y, double phi, UnitWord* w) {
 }
 
 // ---- Formula 8.11: L+ R-pi/2 S- L-pi/2 R+ (C|C pi/2 S C pi/2|C) ----
-bool LpRmSLmRp(double x, double y, double phi, UnitWord* w) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+bool LpRmSLmRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
+  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
   double rho, theta;
   Polar(xi, eta, &rho, &theta);
   if (rho < 2.0) return false;
@@ -176,7 +182,7 @@ bool LpRmSLmRp(double x, double y, double phi, UnitWord* w) {
   return true;
 }
 
-using Formula = bool (*)(double, double, double, UnitWord*);
+using Formula = bool (*)(double, double, double, const SinCos&, UnitWord*);
 
 struct FormulaEntry {
   Formula formula;
@@ -205,6 +211,7 @@ template <typename Visitor>
 void ForEachWord(double x, double y, double phi, Visitor&& visit) {
   const double sp = std::sin(phi), cp = std::cos(phi);
   const double xb = x * cp + y * sp, yb = x * sp - y * cp;
+  const SinCos plus{sp, cp}, minus{std::sin(-phi), std::cos(-phi)};
   for (const FormulaEntry& entry : kFormulas) {
     for (int backwards = 0; backwards < (entry.also_backwards ? 2 : 1); ++backwards) {
       const double bx = backwards ? xb : x, by = backwards ? yb : y;
@@ -214,7 +221,7 @@ void ForEachWord(double x, double y, double phi, Visitor&& visit) {
           const double qx = flip ? -bx : bx;
           const double qy = reflect ? -by : by;
           const double qphi = (flip != reflect) ? -phi : phi;
-          if (!entry.formula(qx, qy, qphi, &w)) continue;
+          if (!entry.formula(qx, qy, qphi, (flip != reflect) ? minus : plus, &w)) continue;
           for (int i = 0; i < w.n; ++i) {
             auto& s = w.seg[static_cast<std::size_t>(i)];
             if (flip) s.length_m = -s.length_m;
