@@ -16,7 +16,8 @@
 
 namespace rteb {
 
-using hybrid_astar_detail::BinTable;
+using hybrid_astar_detail::BinIndex;
+using hybrid_astar_detail::BinRecord;
 using hybrid_astar_detail::Node;
 using hybrid_astar_detail::ObstacleHeuristic;
 using hybrid_astar_detail::OpenList;
@@ -131,10 +132,10 @@ struct HybridAStar::Impl {
   // Buffers kept between calls.
   std::vector<Node> nodes;
   OpenList open;
-  BinTable bins;
+  BinIndex bins;
   ObstacleHeuristic obstacle;
   std::vector<int> chain;
-  std::vector<double> ray_clearance;
+  std::vector<double> end_clearance;  // TraceRay's output, one per primitive of the ray
 
   // Per-search state (kept so that a search whose budget ran out can be resumed).
   const CollisionChecker* checker = nullptr;
@@ -201,7 +202,6 @@ struct HybridAStar::Impl {
         const Pose2 q = PropagateArc(Pose2(), r.curvature, r.direction * v);
         r.samples.push_back({v, q.x(), q.y(), std::cos(q.theta()), std::sin(q.theta())});
       }
-      ray_clearance.resize(std::max(ray_clearance.size(), r.samples.size()));
       r.end_sample.clear();
       for (int p : r.primitives) {
         const double len = std::abs(primitives[static_cast<std::size_t>(p)].arc_length_m);
@@ -209,27 +209,33 @@ struct HybridAStar::Impl {
         while (idx + 1 < static_cast<int>(r.samples.size()) && r.samples[static_cast<std::size_t>(idx)].s < len - 1e-9) ++idx;
         r.end_sample.push_back(idx);
       }
+      end_clearance.resize(std::max(end_clearance.size(), r.end_sample.size()));
     }
   }
 
   // Number of consecutive collision-free samples of `ray` from the node's pose, using the
   // clearance to skip samples that cannot collide.
   // `certified_m` is a free distance already known for the start pose: samples whose body
-  // points move less than that need no check. ray_clearance[i] receives a certified free
-  // distance at sample i (>= 0) for the free samples.
+  // points move less than that need no check. end_clearance[j] receives a certified free
+  // distance (>= 0) at the end of the ray's j-th primitive, for the primitives that end on a
+  // free sample (only those ends are ever read).
   int TraceRay(const Ray& ray, double x, double y, double c, double s, double certified_m) {
     const int n = static_cast<int>(ray.samples.size());
-    int i = 0;
+    const int ends = static_cast<int>(ray.end_sample.size());
+    int i = 0, e = 0;
     double base_s = 0.0, base_d = certified_m;
-    auto certify = [&](int upto) {  // fill the clearance bound of samples [i, upto)
-      for (int k = i; k < upto; ++k)
-        ray_clearance[static_cast<std::size_t>(k)] =
-            std::max(0.0, base_d - (ray.samples[static_cast<std::size_t>(k)].s - base_s) * ray.sweep);
+    auto certify = [&](int upto) {  // the clearance bound of the primitive ends in [i, upto)
+      for (; e < ends && ray.end_sample[static_cast<std::size_t>(e)] < upto; ++e) {
+        const double end_s = ray.samples[static_cast<std::size_t>(ray.end_sample[static_cast<std::size_t>(e)])].s;
+        end_clearance[static_cast<std::size_t>(e)] = std::max(0.0, base_d - (end_s - base_s) * ray.sweep);
+      }
+    };
+    auto skip = [&](int j, double reach) {  // the first sample from j that lies beyond `reach`
+      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
+      return j;
     };
     {
-      const double reach = certified_m / ray.sweep;
-      int j = 0;
-      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
+      const int j = skip(0, certified_m / ray.sweep);
       certify(j);
       i = j;
     }
@@ -241,9 +247,7 @@ struct HybridAStar::Impl {
       if (d < 0.0) return i;
       base_s = q.s;
       base_d = d;
-      const double reach = q.s + d / ray.sweep;
-      int j = i + 1;
-      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
+      const int j = skip(i + 1, q.s + d / ray.sweep);
       certify(j);
       i = j;
     }
@@ -270,16 +274,48 @@ struct HybridAStar::Impl {
     return true;
   }
 
-  std::uint64_t BinKey(double x, double y, double theta) const {
-    const auto ix = static_cast<std::int64_t>(std::floor(x / bin_m));
-    const auto iy = static_cast<std::int64_t>(std::floor(y / bin_m));
-    int it = static_cast<int>(std::floor((theta + kPi) / heading_bin_rad));
-    it %= options.heading_bins;
-    if (it < 0) it += options.heading_bins;
-    constexpr std::int64_t kOffset = std::int64_t{1} << 21;
-    const auto ux = static_cast<std::uint64_t>((ix + kOffset) & 0x3FFFFF);
-    const auto uy = static_cast<std::uint64_t>((iy + kOffset) & 0x3FFFFF);
-    return (ux << 42) | (uy << 20) | static_cast<std::uint64_t>(it);
+  // The (x, y, theta) bin of a pose, as integer coordinates; theta in [-pi, pi].
+  struct Bin {
+    std::int64_t ix, iy;
+    int it;
+  };
+  Bin BinOf(double x, double y, double theta) const {
+    // (theta + pi) / heading_bin_rad is in [0, heading_bins] here, where truncation is floor.
+    int it = static_cast<int>((theta + kPi) / heading_bin_rad);
+    if (it >= options.heading_bins) it -= options.heading_bins;
+    return {FloorToInt(x / bin_m), FloorToInt(y / bin_m), it};
+  }
+  // std::floor as an integer for |v| < 2^62, without the library call (this build's baseline ISA
+  // has no rounding instruction).
+  static std::int64_t FloorToInt(double v) {
+    const auto i = static_cast<std::int64_t>(v);
+    return static_cast<double>(i) > v ? i - 1 : i;
+  }
+  BinRecord* FindOrInsertBin(double x, double y, double theta, bool* inserted) {
+    const Bin b = BinOf(x, y, theta);
+    return bins.FindOrInsert(b.ix, b.iy, b.it, inserted);
+  }
+
+  // Forgets every bin; the dense part of the index covers the map's bounding box.
+  void ResetBins(const MapBounds& bounds) {
+    double lo_x = bounds.origin.x(), hi_x = lo_x, lo_y = bounds.origin.y(), hi_y = lo_y;
+    for (const Eigen::Vector2d& corner :
+         {Eigen::Vector2d(bounds.width_m, 0.0), Eigen::Vector2d(0.0, bounds.height_m),
+          Eigen::Vector2d(bounds.width_m, bounds.height_m)}) {
+      const Eigen::Vector2d p = bounds.origin.Transform(corner);
+      lo_x = std::min(lo_x, p.x());
+      hi_x = std::max(hi_x, p.x());
+      lo_y = std::min(lo_y, p.y());
+      hi_y = std::max(hi_y, p.y());
+    }
+    const double ix0 = std::floor(lo_x / bin_m), iy0 = std::floor(lo_y / bin_m);
+    const double nx = std::floor(hi_x / bin_m) - ix0 + 1.0, ny = std::floor(hi_y / bin_m) - iy0 + 1.0;
+    if (!(nx * ny <= 1e12 && std::abs(ix0) < 1e12 && std::abs(iy0) < 1e12)) {  // far beyond any dense array
+      bins.Reset(0, 0, 0, 0, options.heading_bins);
+      return;
+    }
+    bins.Reset(static_cast<std::int64_t>(ix0), static_cast<std::int64_t>(iy0), static_cast<std::int64_t>(nx),
+               static_cast<std::int64_t>(ny), options.heading_bins);
   }
 
   double Heuristic(double x, double y, double theta) const {
@@ -480,7 +516,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
 
   s.nodes.clear();
   s.open.Clear();
-  s.bins.Reset();
+  s.ResetBins(bounds);
   {
     Node n;
     n.x = start.x();
@@ -491,7 +527,9 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     n.clearance = start_clearance;
     s.nodes.push_back(n);
     bool inserted;
-    *s.bins.FindOrInsert(s.BinKey(n.x, n.y, n.theta), &inserted) = 0;
+    BinRecord* bin = s.FindOrInsertBin(n.x, n.y, n.theta, &inserted);
+    bin->g = n.g;
+    bin->node = 0;
     s.open.Push(n.f, n.g, 0);
     result.statistics.nodes_generated = 1;
     result.statistics.analytic_shots = s.start_shot_tried ? 1 : 0;
@@ -559,6 +597,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     }
     s.nodes[static_cast<std::size_t>(current)].closed = true;
     const Node node = s.nodes[static_cast<std::size_t>(current)];
+    {
+      bool inserted;
+      s.FindOrInsertBin(node.x, node.y, node.theta, &inserted)->g = -std::numeric_limits<double>::infinity();
+    }
     if (s.InGoalTolerance(node)) {
       found = current;
       break;
@@ -595,11 +637,11 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
                    o.steering_change_weight * std::abs(p.steering_rad - node.steering);
         if (node.direction != 0 && node.direction != ray.direction) g += o.gear_switch_penalty;
         bool inserted;
-        int* slot = s.bins.FindOrInsert(s.BinKey(x, y, theta), &inserted);
+        BinRecord* bin = s.FindOrInsertBin(x, y, theta, &inserted);
         if (!inserted) {
-          if (*slot < 0) continue;  // a bin from which the goal is unreachable
-          Node& existing = s.nodes[static_cast<std::size_t>(*slot)];
-          if (existing.closed || g >= existing.g) continue;
+          // Unreachable (node < 0), closed (g = -inf) or already reached at no higher cost.
+          if (bin->node < 0 || g >= bin->g) continue;
+          Node& existing = s.nodes[static_cast<std::size_t>(bin->node)];
           existing.f = g + s.Heuristic(x, y, theta);
           existing.x = x;
           existing.y = y;
@@ -609,8 +651,9 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
           existing.parent = current;
           existing.primitive = pi;
           existing.direction = static_cast<std::int8_t>(ray.direction);
-          existing.clearance = s.ray_clearance[static_cast<std::size_t>(ray.end_sample[j])];
-          s.open.Push(existing.f, existing.g, *slot);
+          existing.clearance = s.end_clearance[j];
+          bin->g = g;
+          s.open.Push(existing.f, existing.g, bin->node);
           continue;
         }
         const double h = s.Heuristic(x, y, theta);
@@ -625,10 +668,11 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         child.parent = current;
         child.primitive = pi;
         child.direction = static_cast<std::int8_t>(ray.direction);
-        child.clearance = s.ray_clearance[static_cast<std::size_t>(ray.end_sample[j])];
-        *slot = static_cast<int>(s.nodes.size());
+        child.clearance = s.end_clearance[j];
+        bin->g = g;
+        bin->node = static_cast<std::int32_t>(s.nodes.size());
         s.nodes.push_back(child);
-        s.open.Push(child.f, child.g, *slot);
+        s.open.Push(child.f, child.g, bin->node);
         ++stats.nodes_generated;
       }
     }
