@@ -136,6 +136,10 @@ struct HybridAStar::Impl {
   ObstacleHeuristic obstacle;
   std::vector<int> chain;
   std::vector<double> end_clearance;  // TraceRay's output, one per primitive of the ray
+  struct Child {
+    double x, y, theta, g;
+  };
+  std::vector<Child> children;  // the current ray's children, one per primitive
 
   // Per-search state (kept so that a search whose budget ran out can be resumed).
   const CollisionChecker* checker = nullptr;
@@ -210,6 +214,7 @@ struct HybridAStar::Impl {
         r.end_sample.push_back(idx);
       }
       end_clearance.resize(std::max(end_clearance.size(), r.end_sample.size()));
+      children.resize(end_clearance.size());
     }
   }
 
@@ -291,9 +296,17 @@ struct HybridAStar::Impl {
     const auto i = static_cast<std::int64_t>(v);
     return static_cast<double>(i) > v ? i - 1 : i;
   }
-  BinRecord* FindOrInsertBin(double x, double y, double theta, bool* inserted) {
+  // The cost g of a pose's bin when the bin is in use, otherwise +infinity (see BinRecord).
+  double BinCost(double x, double y, double theta) const {
     const Bin b = BinOf(x, y, theta);
-    return bins.FindOrInsert(b.ix, b.iy, b.it, inserted);
+    const BinRecord* r = bins.Find(b.ix, b.iy, b.it);
+    return r ? r->g : std::numeric_limits<double>::infinity();
+  }
+  // A pose's bin, put in use (g = +infinity, node = -1) when it was not.
+  BinRecord* GetBin(double x, double y, double theta) {
+    const Bin b = BinOf(x, y, theta);
+    bool inserted;
+    return bins.FindOrInsert(b.ix, b.iy, b.it, &inserted);
   }
 
   // Forgets every bin; the dense part of the index covers the map's bounding box.
@@ -526,8 +539,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     n.f = s.Heuristic(n.x, n.y, n.theta);
     n.clearance = start_clearance;
     s.nodes.push_back(n);
-    bool inserted;
-    BinRecord* bin = s.FindOrInsertBin(n.x, n.y, n.theta, &inserted);
+    BinRecord* bin = s.GetBin(n.x, n.y, n.theta);
     bin->g = n.g;
     bin->node = 0;
     s.open.Push(n.f, n.g, 0);
@@ -597,10 +609,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     }
     s.nodes[static_cast<std::size_t>(current)].closed = true;
     const Node node = s.nodes[static_cast<std::size_t>(current)];
-    {
-      bool inserted;
-      s.FindOrInsertBin(node.x, node.y, node.theta, &inserted)->g = -std::numeric_limits<double>::infinity();
-    }
+    s.GetBin(node.x, node.y, node.theta)->g = -std::numeric_limits<double>::infinity();  // closed
     if (s.InGoalTolerance(node)) {
       found = current;
       break;
@@ -621,26 +630,40 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
 
     const double c = std::cos(node.theta), sn = std::sin(node.theta);
     for (const Ray& ray : s.rays) {
-      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
-      for (std::size_t j = 0; j < ray.primitives.size(); ++j) {
-        if (ray.end_sample[j] >= free_count) break;
+      // The ray's children first: when none of them could enter or improve its bin (almost
+      // always inside a region the search has filled), the ray needs no collision check. This
+      // only saves work: the loop below decides exactly as it would after a full trace.
+      const std::size_t count = ray.primitives.size();
+      bool any = false;
+      for (std::size_t j = 0; j < count; ++j) {
         const int pi = ray.primitives[j];
         const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
         const RaySample& q = ray.samples[static_cast<std::size_t>(ray.end_sample[j])];
-        const double x = node.x + c * q.dx - sn * q.dy, y = node.y + sn * q.dx + c * q.dy;
+        Child& ch = s.children[j];
+        ch.x = node.x + c * q.dx - sn * q.dy;
+        ch.y = node.y + sn * q.dx + c * q.dy;
         // |dtheta| <= 2 pi here, so one correction wraps to (-pi, pi] (cheaper than remainder).
         double theta = node.theta + p.curvature_per_m * p.arc_length_m;
         if (theta > kPi) theta -= kTwoPi;
         else if (theta <= -kPi) theta += kTwoPi;
         if (!(theta > -kPi && theta <= kPi)) theta = WrapAngle(theta);
-        double g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
-                   o.steering_change_weight * std::abs(p.steering_rad - node.steering);
-        if (node.direction != 0 && node.direction != ray.direction) g += o.gear_switch_penalty;
-        bool inserted;
-        BinRecord* bin = s.FindOrInsertBin(x, y, theta, &inserted);
-        if (!inserted) {
-          // Unreachable (node < 0), closed (g = -inf) or already reached at no higher cost.
-          if (bin->node < 0 || g >= bin->g) continue;
+        ch.theta = theta;
+        ch.g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
+               o.steering_change_weight * std::abs(p.steering_rad - node.steering);
+        if (node.direction != 0 && node.direction != ray.direction) ch.g += o.gear_switch_penalty;
+        any = any || ch.g < s.BinCost(ch.x, ch.y, ch.theta);
+      }
+      if (!any) continue;
+      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
+      for (std::size_t j = 0; j < count; ++j) {
+        if (ray.end_sample[j] >= free_count) break;
+        const int pi = ray.primitives[j];
+        const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
+        const double x = s.children[j].x, y = s.children[j].y, theta = s.children[j].theta, g = s.children[j].g;
+        BinRecord* bin = s.GetBin(x, y, theta);
+        // Closed or unreachable (g = -inf), or already reached at no higher cost.
+        if (!(g < bin->g)) continue;
+        if (bin->node >= 0) {
           Node& existing = s.nodes[static_cast<std::size_t>(bin->node)];
           existing.f = g + s.Heuristic(x, y, theta);
           existing.x = x;
@@ -657,7 +680,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
           continue;
         }
         const double h = s.Heuristic(x, y, theta);
-        if (!std::isfinite(h)) continue;  // the 2-D search says the goal is unreachable from here
+        if (!std::isfinite(h)) {  // the 2-D search says the goal is unreachable from here
+          bin->g = -std::numeric_limits<double>::infinity();
+          continue;
+        }
         Node child;
         child.x = x;
         child.y = y;

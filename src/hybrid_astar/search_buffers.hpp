@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace rteb {
@@ -22,10 +23,11 @@ struct Node {
   bool closed = false;
 };
 
-/// What the search keeps of one (x, y, theta) bin: the node that holds it and that node's cost g.
-/// A closed bin has g = -infinity, so that no child's cost (finite) can improve it, and the
-/// child loop decides with one comparison, without touching the node pool. node < 0 marks a
-/// bin from which the goal is unreachable.
+/// What the search keeps of one (x, y, theta) bin: the node that holds it and a cost g that
+/// encodes the bin's state, so that the child loop decides with one comparison (a child enters
+/// or improves its bin iff its cost is below g) without touching the node pool: +infinity for a
+/// new bin (node -1), the holding node's g while it is open, and -infinity once it is closed or
+/// when the goal is unreachable from it.
 struct BinRecord {
   double g;
   std::int32_t node;
@@ -73,18 +75,30 @@ class BinIndex {
   }
 
   /// The record of bin (ix, iy, it), it in [0, headings); when the bin is new, *inserted is true
-  /// and the record is {0, -1}.
+  /// and the record is {+infinity, -1}.
   BinRecord* FindOrInsert(std::int64_t ix, std::int64_t iy, int it, bool* inserted) {
     if (IsDense(ix, iy)) {
       BinRecord& d = dense_[static_cast<std::size_t>(((iy - iy0_) * nx_ + (ix - ix0_)) * headings_ + it)];
       *inserted = d.stamp != dense_stamp_;
-      if (*inserted) d = BinRecord{0.0, -1, dense_stamp_};
+      if (*inserted) d = BinRecord{kNew, -1, dense_stamp_};
       return &d;
     }
     return hashed_.FindOrInsert(Key(ix, iy, it), inserted);
   }
 
+  /// The record of bin (ix, iy, it) when the bin is in use, otherwise nullptr (nothing is
+  /// inserted).
+  const BinRecord* Find(std::int64_t ix, std::int64_t iy, int it) const {
+    if (IsDense(ix, iy)) {
+      const BinRecord& d = dense_[static_cast<std::size_t>(((iy - iy0_) * nx_ + (ix - ix0_)) * headings_ + it)];
+      return d.stamp == dense_stamp_ ? &d : nullptr;
+    }
+    return hashed_.Find(Key(ix, iy, it));
+  }
+
  private:
+  static constexpr double kNew = std::numeric_limits<double>::infinity();
+
   // Open addressing with linear probing; doubles when half full.
   class HashTable {
    public:
@@ -96,6 +110,11 @@ class BinIndex {
       }
       count_ = 0;
     }
+    const BinRecord* Find(std::uint64_t key) const {
+      for (std::size_t i = Hash(key) & mask_; slots_[i].record.stamp == stamp_; i = (i + 1) & mask_)
+        if (slots_[i].key == key) return &slots_[i].record;
+      return nullptr;
+    }
     BinRecord* FindOrInsert(std::uint64_t key, bool* inserted) {
       if (2 * (count_ + 1) > slots_.size()) Grow();
       std::size_t i = Hash(key) & mask_;
@@ -106,7 +125,7 @@ class BinIndex {
         }
         i = (i + 1) & mask_;
       }
-      slots_[i] = {key, {0.0, -1, stamp_}};
+      slots_[i] = {key, {kNew, -1, stamp_}};
       ++count_;
       *inserted = true;
       return &slots_[i].record;

@@ -27,13 +27,17 @@ void ExpectLikeAMap(BinIndex* index, int rounds) {
     std::map<Key, std::int32_t> reference;
     for (int k = 0; k < 3000; ++k) {
       const Key key{ux(rng), uy(rng), ut(rng)};
+      const BinRecord* seen = index->Find(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+      ASSERT_EQ(seen == nullptr, reference.count(key) == 0) << "round " << round << " key " << k;
+      if (seen == nullptr && k % 3 == 0) continue;  // looked at, never inserted: must stay new
       bool inserted = false;
       BinRecord* r = index->FindOrInsert(std::get<0>(key), std::get<1>(key), std::get<2>(key), &inserted);
       const auto it = reference.find(key);
       ASSERT_EQ(inserted, it == reference.end()) << "round " << round << " key " << k;
       if (inserted) {
         EXPECT_EQ(r->node, -1);
-        EXPECT_EQ(r->g, 0.0);
+        EXPECT_EQ(r->g, std::numeric_limits<double>::infinity());
+        EXPECT_EQ(index->Find(std::get<0>(key), std::get<1>(key), std::get<2>(key)), r);
         r->node = k;
         r->g = 0.5 * k;
         reference[key] = k;
@@ -86,6 +90,7 @@ TEST(BinIndex, ResetForgetsEveryRecordAndMayMoveTheExtent) {
   r->g = -std::numeric_limits<double>::infinity();  // closed, as the search marks it
   EXPECT_EQ(index.FindOrInsert(49, 49, 71, &inserted)->g, -std::numeric_limits<double>::infinity());
   EXPECT_FALSE(inserted);
+  EXPECT_EQ(index.Find(49, 49, 70), nullptr);  // its neighbour in the same cell
 }
 
 TEST(BinIndex, HashedRecordsSurviveTheTableGrowing) {
@@ -94,9 +99,12 @@ TEST(BinIndex, HashedRecordsSurviveTheTableGrowing) {
   bool inserted = false;
   for (int k = 0; k < 5000; ++k) index.FindOrInsert(k, -k, k % 10, &inserted)->node = k;
   for (int k = 0; k < 5000; ++k) {
+    ASSERT_NE(index.Find(k, -k, k % 10), nullptr);
+    EXPECT_EQ(index.Find(k, -k, k % 10)->node, k);
     EXPECT_EQ(index.FindOrInsert(k, -k, k % 10, &inserted)->node, k);
     EXPECT_FALSE(inserted);
   }
+  EXPECT_EQ(index.Find(1, 1, 1), nullptr);
 }
 
 }  // namespace
