@@ -24,6 +24,26 @@ TEST(WrapAngle, StaysInHalfOpenInterval) {
   EXPECT_TRUE(std::isnan(WrapAngle(std::nan(""))));
 }
 
+// The in-range shortcut returns exactly what the remainder formula gives, also next to +-pi.
+TEST(WrapAngle, EqualsTheRemainderFormulaBitForBit) {
+  auto by_remainder = [](double a) {
+    double w = std::remainder(a, kTwoPi);
+    if (w <= -kPi) w += kTwoPi;
+    return w;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> near(-3.5, 3.5), far(-50.0, 50.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double a = i % 2 ? near(rng) : far(rng);
+    EXPECT_EQ(WrapAngle(a), by_remainder(a)) << a;
+  }
+  for (double edge : {kPi, -kPi, 0.0, -0.0, kTwoPi, -kTwoPi}) {
+    for (double a : {edge, std::nextafter(edge, 10.0), std::nextafter(edge, -10.0)})
+      EXPECT_EQ(WrapAngle(a), by_remainder(a)) << a;
+  }
+  EXPECT_TRUE(std::signbit(WrapAngle(-0.0)));
+}
+
 TEST(AngleDiff, IsShortestSignedRotation) {
   EXPECT_NEAR(AngleDiff(0.1, -0.1), 0.2, 1e-12);
   EXPECT_NEAR(AngleDiff(-kPi + 0.1, kPi - 0.1), 0.2, 1e-12);

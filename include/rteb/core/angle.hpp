@@ -12,6 +12,9 @@ inline constexpr double kTwoPi = 2.0 * kPi;
 /// Wraps an angle in radians to (-pi, pi]. Non-finite input is returned unchanged, so that
 /// callers' NaN checks still see it.
 inline double WrapAngle(double angle_rad) {
+  // Already in range: remainder would return the angle itself (|angle / 2 pi| < 1/2, or = 1/2
+  // at pi, which rounds to the even quotient 0), so skip the library call.
+  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
   if (!std::isfinite(angle_rad)) return angle_rad;
   double wrapped = std::remainder(angle_rad, kTwoPi);  // in [-pi, pi]
   if (wrapped <= -kPi) wrapped += kTwoPi;
