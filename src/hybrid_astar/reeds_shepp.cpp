@@ -56,10 +56,11 @@ bool LpSpLp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 
 // ---- Formula 8.2: L+ S+ R+ ----
 bool LpSpRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  double r1, t1;
-  Polar(x + sc.sin, y - 1.0 - sc.cos, &r1, &t1);
+  const double px = x + sc.sin, py = y - 1.0 - sc.cos;
+  const double r1 = std::hypot(px, py);
   const double r1sq = r1 * r1;
   if (r1sq < 4.0) return false;
+  const double t1 = std::atan2(py, px);  // (Polar, after the test that needs only r1)
   const double u = std::sqrt(r1sq - 4.0);
   const double t = WrapAngle(t1 + std::atan2(2.0, u));
   const double v = WrapAngle(t - phi);
@@ -72,9 +73,10 @@ bool LpSpRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 
 // ---- Formula 8.3: L+ R- L (C|C|C and C|CC, the sign of the last arc free) ----
 bool LpRmL(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  double r, theta;
-  Polar(x - sc.sin, y - 1.0 + sc.cos, &r, &theta);
+  const double px = x - sc.sin, py = y - 1.0 + sc.cos;
+  const double r = std::hypot(px, py);
   if (r > 4.0) return false;
+  const double theta = std::atan2(py, px);
   const double u = -2.0 * std::asin(0.25 * r);
   const double t = WrapAngle(theta + 0.5 * u + kPi);
   const double v = WrapAngle(phi - t + u);
@@ -131,9 +133,10 @@ bool LpRumLumRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 
 // ---- Formula 8.9: L+ R-pi/2 S- L- (C|C pi/2 S C) ----
 bool LpRmSmLm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  double rho, theta;
-  Polar(x - sc.sin, y - 1.0 + sc.cos, &rho, &theta);
+  const double px = x - sc.sin, py = y - 1.0 + sc.cos;
+  const double rho = std::hypot(px, py);
   if (rho < 2.0) return false;
+  const double theta = std::atan2(py, px);
   const double r = std::sqrt(rho * rho - 4.0);
   const double u = 2.0 - r;
   const double t = WrapAngle(theta + std::atan2(r, -2.0));
@@ -149,10 +152,9 @@ bool LpRmSmLm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 // ---- Formula 8.10: L+ R-pi/2 S- R- (C|C pi/2 S C) ----
 bool LpRmSmRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  double rho, theta;
-  Polar(-eta, xi, &rho, &theta);
+  const double rho = std::hypot(-eta, xi);
   if (rho < 2.0) return false;
-  const double t = theta;
+  const double t = std::atan2(xi, -eta);
   const double u = 2.0 - rho;
   const double v = WrapAngle(t + kHalfPi - phi);
   if (t < -kEps || u > kEps || v > kEps) return false;
@@ -166,8 +168,7 @@ bool LpRmSmRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 // ---- Formula 8.11: L+ R-pi/2 S- L-pi/2 R+ (C|C pi/2 S C pi/2|C) ----
 bool LpRmSLmRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  double rho, theta;
-  Polar(xi, eta, &rho, &theta);
+  const double rho = std::hypot(xi, eta);
   if (rho < 2.0) return false;
   const double u = 4.0 - std::sqrt(rho * rho - 4.0);
   if (u > kEps) return false;
