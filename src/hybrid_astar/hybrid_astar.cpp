@@ -109,6 +109,7 @@ struct Ray {
   std::vector<int> primitives;   // ascending length
   std::vector<int> end_sample;   // per primitive, the sample at its end
   std::vector<RaySample> samples;
+  std::vector<double> sample_s;  // samples[i].s, contiguous for the skips' searches
 };
 
 using Clock = std::chrono::steady_clock;
@@ -206,6 +207,8 @@ struct HybridAStar::Impl {
         const Pose2 q = PropagateArc(Pose2(), r.curvature, r.direction * v);
         r.samples.push_back({v, q.x(), q.y(), std::cos(q.theta()), std::sin(q.theta())});
       }
+      r.sample_s.clear();
+      for (const RaySample& q : r.samples) r.sample_s.push_back(q.s);
       r.end_sample.clear();
       for (int p : r.primitives) {
         const double len = std::abs(primitives[static_cast<std::size_t>(p)].arc_length_m);
@@ -236,8 +239,9 @@ struct HybridAStar::Impl {
       }
     };
     auto skip = [&](int j, double reach) {  // the first sample from j that lies beyond `reach`
-      while (j < n && ray.samples[static_cast<std::size_t>(j)].s <= reach) ++j;
-      return j;
+      if (j >= n || ray.sample_s[static_cast<std::size_t>(j)] > reach) return j;  // the usual case
+      return static_cast<int>(std::upper_bound(ray.sample_s.begin() + j, ray.sample_s.end(), reach) -
+                              ray.sample_s.begin());
     };
     {
       const int j = skip(0, certified_m / ray.sweep);
@@ -273,8 +277,17 @@ struct HybridAStar::Impl {
       ++checks;
       if (d < 0.0) return false;
       const double reach = s + d / sweep;
-      ++k;
-      while (k <= n && mag * k / n <= reach) ++k;
+      // The next sample beyond `reach`: the first k' > k with mag k' / n > reach (or n + 1), by
+      // bisection (mag k / n does not decrease with k, also in floating point).
+      int lo = k + 1, hi = n + 1;
+      if (lo <= n && !(mag * lo / n > reach)) {
+        while (lo < hi) {
+          const int mid = lo + (hi - lo) / 2;
+          if (mag * mid / n > reach) hi = mid;
+          else lo = mid + 1;
+        }
+      }
+      k = lo;
     }
     return true;
   }
