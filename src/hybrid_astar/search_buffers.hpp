@@ -45,7 +45,10 @@ struct BinRecord {
 /// nothing once its buffers fit the map.
 class BinIndex {
  public:
-  explicit BinIndex(std::size_t max_dense_bins = std::size_t{1} << 22) : max_dense_(max_dense_bins) {}
+  /// An empty index (every key hashed until the first Reset with an extent).
+  explicit BinIndex(std::size_t max_dense_bins = std::size_t{1} << 22) : max_dense_(max_dense_bins) {
+    Reset(0, 0, 0, 0, 1);
+  }
 
   /// Forgets every record and sets the dense extent to [ix0, ix0 + nx) x [iy0, iy0 + ny) x
   /// [0, headings).

@@ -93,6 +93,15 @@ TEST(BinIndex, ResetForgetsEveryRecordAndMayMoveTheExtent) {
   EXPECT_EQ(index.Find(49, 49, 70), nullptr);  // its neighbour in the same cell
 }
 
+TEST(BinIndex, IsUsableBeforeTheFirstReset) {
+  BinIndex index;
+  EXPECT_EQ(index.Find(3, 4, 0), nullptr);
+  bool inserted = false;
+  index.FindOrInsert(3, 4, 0, &inserted)->node = 9;
+  EXPECT_TRUE(inserted);
+  EXPECT_EQ(index.Find(3, 4, 0)->node, 9);
+}
+
 TEST(BinIndex, HashedRecordsSurviveTheTableGrowing) {
   BinIndex index(/*max_dense_bins=*/0);
   index.Reset(0, 0, 10, 10, 10);
