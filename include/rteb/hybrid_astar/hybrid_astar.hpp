@@ -125,7 +125,7 @@ using CancelPredicate = std::function<bool()>;
 /// docs/hybrid_astar.md.
 ///
 /// Poses are rear-axle poses in the map frame of the injected CollisionChecker. A planner keeps
-/// its buffers (node pool, open list, bin table) between calls so that repeated planning does
+/// its buffers (node pool, open list, bin index) between calls so that repeated planning does
 /// not allocate per node; Plan is therefore not const and one planner must not be used from
 /// two threads at once.
 class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
