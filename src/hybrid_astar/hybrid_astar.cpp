@@ -1,6 +1,7 @@
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -239,7 +240,8 @@ struct HybridAStar::Impl {
       }
     };
     auto skip = [&](int j, double reach) {  // the first sample from j that lies beyond `reach`
-      if (j >= n || ray.sample_s[static_cast<std::size_t>(j)] > reach) return j;  // the usual case
+      // The usual case first (written so that a NaN reach would move on by one sample only).
+      if (j >= n || !(ray.sample_s[static_cast<std::size_t>(j)] <= reach)) return j;
       return static_cast<int>(std::upper_bound(ray.sample_s.begin() + j, ray.sample_s.end(), reach) -
                               ray.sample_s.begin());
     };
@@ -253,7 +255,7 @@ struct HybridAStar::Impl {
       const double d = checker->FreeDistance(x + c * q.dx - s * q.dy, y + s * q.dx + c * q.dy, c * q.c - s * q.sn,
                                              s * q.c + c * q.sn);
       ++checks;
-      if (d < 0.0) return i;
+      if (!(d >= 0.0)) return i;  // may collide (a NaN answer too)
       base_s = q.s;
       base_d = d;
       const int j = skip(i + 1, q.s + d / ray.sweep);
@@ -275,12 +277,13 @@ struct HybridAStar::Impl {
       const Pose2 q = PropagateArc(pose, curvature, length >= 0.0 ? s : -s);
       const double d = checker->FreeDistance(q);
       ++checks;
-      if (d < 0.0) return false;
+      if (!(d >= 0.0)) return false;  // may collide (a NaN answer too)
       const double reach = s + d / sweep;
       // The next sample beyond `reach`: the first k' > k with mag k' / n > reach (or n + 1), by
       // bisection (mag k / n does not decrease with k, also in floating point).
+      // (Written so that a NaN reach would move on by one sample only.)
       int lo = k + 1, hi = n + 1;
-      if (lo <= n && !(mag * lo / n > reach)) {
+      if (lo <= n && mag * lo / n <= reach) {
         while (lo < hi) {
           const int mid = lo + (hi - lo) / 2;
           if (mag * mid / n > reach) hi = mid;
@@ -301,6 +304,7 @@ struct HybridAStar::Impl {
     // (theta + pi) / heading_bin_rad is in [0, heading_bins] here, where truncation is floor.
     int it = static_cast<int>((theta + kPi) / heading_bin_rad);
     if (it >= options.heading_bins) it -= options.heading_bins;
+    assert(it >= 0 && it < options.heading_bins && "BinOf: theta outside [-pi, pi]");
     return {FloorToInt(x / bin_m), FloorToInt(y / bin_m), it};
   }
   // std::floor as an integer for |v| < 2^62, without the library call (this build's baseline ISA
@@ -500,9 +504,11 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   if (!bounds.Contains(goal.x(), goal.y())) return fail(HybridAStarStatus::kGoalOutsideMap, "the goal position lies outside the map");
   ++s.checks;
   const double start_clearance = checker.FreeDistance(start);
-  if (start_clearance < 0.0) return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
+  if (!(start_clearance >= 0.0))
+    return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
   ++s.checks;
-  if (checker.FreeDistance(goal) < 0.0) return fail(HybridAStarStatus::kGoalInCollision, "the vehicle collides at the goal pose");
+  if (!(checker.FreeDistance(goal) >= 0.0))
+    return fail(HybridAStarStatus::kGoalInCollision, "the vehicle collides at the goal pose");
 
   const double step = std::min(o.collision_step_m, 0.5 * bounds.resolution_m);
   s.PrepareRays(step);

@@ -1,5 +1,6 @@
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -283,6 +284,42 @@ TEST(HybridAStarScenarios, ResultsAreDeterministic) {
   }
 }
 
+// `s` with its map (and start and goal) carried by `to`: the same world elsewhere in the plane.
+Scenario Moved(const Scenario& s, const Pose2& to) {
+  Scenario m = s;
+  m.grid = OccupancyGrid(s.grid.width(), s.grid.height(), s.grid.resolution(), to * s.grid.origin());
+  for (int y = 0; y < s.grid.height(); ++y)
+    for (int x = 0; x < s.grid.width(); ++x) m.grid.Set(x, y, s.grid.At(x, y));
+  m.start = to * s.start;
+  m.goal = to * s.goal;
+  return m;
+}
+
+// One planner used on maps of other sizes and places in turn (its bin index moves, shrinks and
+// grows between the calls, with negative and rotated origins) finds exactly what a new planner
+// finds on each.
+TEST(HybridAStarScenarios, AReusedPlannerMatchesANewOneOnEveryMap) {
+  const Scenario narrow = testing::NarrowGap();
+  std::vector<Scenario> worlds = {narrow, Moved(narrow, Pose2(-37.3, -12.1, 0.0)), testing::Open50(),
+                                  Moved(narrow, Pose2(4.2, -8.0, 0.7)), testing::ParallelPark(3.0), narrow};
+  for (Scenario& w : worlds) w.vehicle = testing::Hunter2Vehicle();  // one planner, one vehicle
+  HybridAStar::Options o;
+  o.max_planning_time_s = 120.0;
+  HybridAStar reused(testing::Hunter2Vehicle().model, o);
+  for (std::size_t k = 0; k < worlds.size(); ++k) {
+    const World w(worlds[k]);
+    const HybridAStarResult a = reused.Plan(w.scenario.start, w.scenario.goal, *w.checker);
+    const Planned fresh = PlanIn(w, o);
+    ASSERT_EQ(a.status, HybridAStarStatus::kFound) << "world " << k << ": " << a.BriefReport();
+    ASSERT_EQ(fresh.result.status, a.status) << "world " << k;
+    EXPECT_EQ(fresh.result.statistics.expansions, a.statistics.expansions) << "world " << k;
+    EXPECT_EQ(fresh.result.statistics.nodes_generated, a.statistics.nodes_generated) << "world " << k;
+    ASSERT_EQ(fresh.result.path.size(), a.path.size()) << "world " << k;
+    for (std::size_t i = 0; i < a.path.size(); ++i)
+      EXPECT_EQ(fresh.result.path.poses[i].pose, a.path.poses[i].pose) << "world " << k << " pose " << i;
+  }
+}
+
 TEST(HybridAStarScenarios, GearSwitchPenaltyRemovesDirectionChanges) {
   // Without shots (a shot is the shortest Reeds-Shepp path, whatever its cusps) the search alone
   // decides; in `open` the unpenalised search backs up once, the penalised one does not.
@@ -331,6 +368,45 @@ TEST(HybridAStarFailures, StartInCollision) {
   EXPECT_EQ(p.result.status, HybridAStarStatus::kStartInCollision) << p.result.message;
   EXPECT_FALSE(p.result.IsSolutionUsable());
   EXPECT_TRUE(p.result.path.empty());
+}
+
+// A checker that answers NaN in a band x in [9, 11] m across the whole map (say, over a
+// corrupted map region) and elsewhere "free, nothing more known" (0, so that no clearance
+// certifies a skip into the band): the search treats NaN as "may collide", so it never
+// crosses the band, and a NaN at the start or goal is reported as a collision.
+class NanBandChecker final : public CollisionChecker {
+ public:
+  explicit NanBandChecker(const CollisionChecker& inner) : inner_(inner) {}
+  MapBounds Bounds() const override { return inner_.Bounds(); }
+  double FreeDistance(double x, double y, double c, double s) const override {
+    if (x >= 9.0 && x <= 11.0) return std::nan("");
+    return std::min(inner_.FreeDistance(x, y, c, s), 0.0);
+  }
+  using CollisionChecker::FreeDistance;
+  double SweepFactor(double k) const override { return inner_.SweepFactor(k); }
+  bool RegionBlocked(double x, double y, double r) const override { return inner_.RegionBlocked(x, y, r); }
+
+ private:
+  const CollisionChecker& inner_;
+};
+
+TEST(HybridAStarFailures, NanClearanceIsACollision) {
+  Scenario s = testing::Open();
+  s.start = Pose2(3.0, 10.0, 0.0);
+  s.goal = Pose2(17.0, 10.0, 0.0);
+  const World w(s);
+  const NanBandChecker nan_band(*w.checker);
+  HybridAStar::Options o;
+  o.max_expansions = 3000;
+  o.max_planning_time_s = 120.0;
+  HybridAStar planner(s.vehicle.model, o);
+  const HybridAStarResult r = planner.Plan(s.start, s.goal, nan_band);
+  EXPECT_FALSE(r.IsSolutionUsable()) << r.BriefReport();
+  EXPECT_TRUE(r.status == HybridAStarStatus::kBudgetExhausted || r.status == HybridAStarStatus::kNoPath) << r.BriefReport();
+  EXPECT_EQ(planner.Plan(Pose2(10.0, 10.0, 0.0), s.goal, nan_band).status, HybridAStarStatus::kStartInCollision);
+  EXPECT_EQ(planner.Plan(s.start, Pose2(10.0, 10.0, 0.0), nan_band).status, HybridAStarStatus::kGoalInCollision);
+  // Without the band the same problem is solved (the test above is not vacuous).
+  EXPECT_TRUE(planner.Plan(s.start, s.goal, *w.checker).IsSolutionUsable());
 }
 
 TEST(HybridAStarFailures, GoalInCollision) {

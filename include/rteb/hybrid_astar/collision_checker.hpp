@@ -45,7 +45,7 @@ class CollisionChecker {
   /// Returns a negative number when the pose may collide; otherwise a clearance c >= 0 (metres)
   /// such that every point of the body may move by up to c in any direction without touching
   /// an obstacle (0 means "free, nothing more known"). Conservative: a pose reported free is
-  /// free for the exact body.
+  /// free for the exact body. Callers treat a NaN answer as "may collide".
   virtual double FreeDistance(double x_m, double y_m, double cos_theta, double sin_theta) const = 0;
 
   /// Convenience overload of FreeDistance for a Pose2.
