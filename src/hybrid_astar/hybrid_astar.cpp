@@ -661,12 +661,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         Child& ch = s.children[j];
         ch.x = node.x + c * q.dx - sn * q.dy;
         ch.y = node.y + sn * q.dx + c * q.dy;
-        // |dtheta| <= 2 pi here, so one correction wraps to (-pi, pi] (cheaper than remainder).
-        double theta = node.theta + p.curvature_per_m * p.arc_length_m;
-        if (theta > kPi) theta -= kTwoPi;
-        else if (theta <= -kPi) theta += kTwoPi;
-        if (!(theta > -kPi && theta <= kPi)) theta = WrapAngle(theta);
-        ch.theta = theta;
+        ch.theta = WrapAngle(node.theta + p.curvature_per_m * p.arc_length_m);
         ch.g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
                o.steering_change_weight * std::abs(p.steering_rad - node.steering);
         if (node.direction != 0 && node.direction != ray.direction) ch.g += o.gear_switch_penalty;

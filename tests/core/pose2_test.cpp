@@ -24,7 +24,8 @@ TEST(WrapAngle, StaysInHalfOpenInterval) {
   EXPECT_TRUE(std::isnan(WrapAngle(std::nan(""))));
 }
 
-// The in-range shortcut returns exactly what the remainder formula gives, also next to +-pi.
+// The in-range and one-turn shortcuts return exactly what the remainder formula gives, also next
+// to +-pi and +-3 pi.
 TEST(WrapAngle, EqualsTheRemainderFormulaBitForBit) {
   auto by_remainder = [](double a) {
     double w = std::remainder(a, kTwoPi);
@@ -32,12 +33,12 @@ TEST(WrapAngle, EqualsTheRemainderFormulaBitForBit) {
     return w;
   };
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> near(-3.5, 3.5), far(-50.0, 50.0);
+  std::uniform_real_distribution<double> near(-3.5, 3.5), one_turn(-10.0, 10.0), far(-50.0, 50.0);
   for (int i = 0; i < 20000; ++i) {
-    const double a = i % 2 ? near(rng) : far(rng);
+    const double a = i % 3 == 0 ? near(rng) : i % 3 == 1 ? one_turn(rng) : far(rng);
     EXPECT_EQ(WrapAngle(a), by_remainder(a)) << a;
   }
-  for (double edge : {kPi, -kPi, 0.0, -0.0, kTwoPi, -kTwoPi}) {
+  for (double edge : {kPi, -kPi, 0.0, -0.0, kTwoPi, -kTwoPi, 3.0 * kPi, -3.0 * kPi}) {
     for (double a : {edge, std::nextafter(edge, 10.0), std::nextafter(edge, -10.0)})
       EXPECT_EQ(WrapAngle(a), by_remainder(a)) << a;
   }
