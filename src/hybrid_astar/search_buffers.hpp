@@ -81,7 +81,7 @@ class BinIndex {
   /// and the record is {+infinity, -1}.
   BinRecord* FindOrInsert(std::int64_t ix, std::int64_t iy, int it, bool* inserted) {
     if (IsDense(ix, iy)) {
-      BinRecord& d = dense_[static_cast<std::size_t>(((iy - iy0_) * nx_ + (ix - ix0_)) * headings_ + it)];
+      BinRecord& d = dense_[DenseIndex(ix, iy, it)];
       *inserted = d.stamp != dense_stamp_;
       if (*inserted) d = BinRecord{kNew, -1, dense_stamp_};
       return &d;
@@ -93,7 +93,7 @@ class BinIndex {
   /// inserted).
   const BinRecord* Find(std::int64_t ix, std::int64_t iy, int it) const {
     if (IsDense(ix, iy)) {
-      const BinRecord& d = dense_[static_cast<std::size_t>(((iy - iy0_) * nx_ + (ix - ix0_)) * headings_ + it)];
+      const BinRecord& d = dense_[DenseIndex(ix, iy, it)];
       return d.stamp == dense_stamp_ ? &d : nullptr;
     }
     return hashed_.Find(Key(ix, iy, it));
@@ -101,6 +101,11 @@ class BinIndex {
 
  private:
   static constexpr double kNew = std::numeric_limits<double>::infinity();
+
+  // Position of a dense key (IsDense(ix, iy)): heading fastest, then x, then y.
+  std::size_t DenseIndex(std::int64_t ix, std::int64_t iy, int it) const {
+    return static_cast<std::size_t>(((iy - iy0_) * nx_ + (ix - ix0_)) * headings_ + it);
+  }
 
   // Open addressing with linear probing; doubles when half full.
   class HashTable {
