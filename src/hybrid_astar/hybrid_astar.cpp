@@ -620,13 +620,12 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         break;
       }
     }
-    const int current = s.open.Pop(s.nodes);
+    const int current = s.open.Pop();
     if (current < 0) {
       result.status = HybridAStarStatus::kNoPath;
       result.message = "the search space is exhausted: no path at this discretisation";
       break;
     }
-    s.nodes[static_cast<std::size_t>(current)].closed = true;
     const Node node = s.nodes[static_cast<std::size_t>(current)];
     s.GetBin(node.x, node.y, node.theta)->g = -std::numeric_limits<double>::infinity();  // closed
     if (s.InGoalTolerance(node)) {
@@ -690,7 +689,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
           existing.direction = static_cast<std::int8_t>(ray.direction);
           existing.clearance = s.end_clearance[j];
           bin->g = g;
-          s.open.Push(existing.f, existing.g, bin->node);
+          s.open.Update(existing.f, existing.g, bin->node);
           continue;
         }
         const double h = s.Heuristic(x, y, theta);

@@ -20,7 +20,6 @@ struct Node {
   int parent = -1;        // node index, -1 for the start
   int primitive = -1;     // index into the primitive table, -1 for the start
   std::int8_t direction = 0;  // +1 forward, -1 backward, 0 start
-  bool closed = false;
 };
 
 /// What the search keeps of one (x, y, theta) bin: the node that holds it and a cost g that
@@ -192,42 +191,95 @@ class BinIndex {
   HashTable hashed_;
 };
 
-/// The open list: a binary min-heap of (f, g, node) entries ordered by f, then larger g. A node
-/// whose cost drops is pushed again ("lazy decrease-key"); Pop skips entries that are stale
-/// (the node was closed or improved since), so keys are compared without touching the node
-/// pool.
+/// The open list: an indexed 4-ary min-heap holding each open node once. Its order is a strict
+/// total one, (f, then larger g, then smaller node index), so the order of expansion does not
+/// depend on how the heap lays out equal keys. A node whose key changes moves in place (Update)
+/// instead of being pushed again, so Pop never meets a stale entry; four children a level halve
+/// the depth of a binary heap.
 class OpenList {
  public:
   void Clear() { heap_.clear(); }
+
+  /// Adds `node`, which is not in the list, with key (f, g).
   void Push(double f, double g, int node) {
-    heap_.push_back({f, g, node});
-    std::push_heap(heap_.begin(), heap_.end(), After());
-  }
-  /// The best live node, or -1 when none is left.
-  int Pop(const std::vector<Node>& nodes) {
-    while (!heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), After());
-      const Entry e = heap_.back();
-      heap_.pop_back();
-      const Node& n = nodes[static_cast<std::size_t>(e.node)];
-      if (!n.closed && n.g == e.g) return e.node;
+    const auto n = static_cast<std::size_t>(node);
+    if (g_.size() <= n) {
+      g_.resize(std::max<std::size_t>(n + 1, 2 * g_.size()));
+      position_.resize(g_.size());
     }
-    return -1;
+    g_[n] = g;
+    heap_.push_back({f, node});
+    SiftUp(heap_.size() - 1, heap_.back());
+  }
+
+  /// Changes the key of `node`, which is in the list, to (f, g). (A cheaper path to a bin can
+  /// move its node to a pose farther from the goal, so f may rise while g falls.)
+  void Update(double f, double g, int node) {
+    const auto n = static_cast<std::size_t>(node);
+    const std::size_t i = position_[n];
+    const Entry old = heap_[i];
+    const double old_g = g_[n];
+    g_[n] = g;
+    const Entry e{f, node};
+    if (f < old.f || (f == old.f && g > old_g)) SiftUp(i, e);
+    else SiftDown(i, e);
+  }
+
+  /// Removes and returns the node with the least key, or -1 when the list is empty.
+  int Pop() {
+    if (heap_.empty()) return -1;
+    const int top = heap_.front().node;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) SiftDown(0, last);
+    return top;
   }
 
  private:
   struct Entry {
     double f;
-    double g;
     int node;
   };
-  // Heap order: "a comes after b" (std::push_heap builds a max-heap of this relation). A
-  // function object, so that the heap algorithms inline it.
-  struct After {
-    bool operator()(const Entry& a, const Entry& b) const { return a.f > b.f || (a.f == b.f && a.g < b.g); }
-  };
+  static constexpr std::size_t kArity = 4;
+
+  bool Before(const Entry& a, const Entry& b) const {
+    if (a.f != b.f) return a.f < b.f;
+    const double ga = g_[static_cast<std::size_t>(a.node)], gb = g_[static_cast<std::size_t>(b.node)];
+    return ga > gb || (ga == gb && a.node < b.node);
+  }
+  void Place(std::size_t i, const Entry& e) {
+    heap_[i] = e;
+    position_[static_cast<std::size_t>(e.node)] = static_cast<std::uint32_t>(i);
+  }
+  void SiftUp(std::size_t i, Entry e) {
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / kArity;
+      if (!Before(e, heap_[parent])) break;
+      Place(i, heap_[parent]);
+      i = parent;
+    }
+    Place(i, e);
+  }
+  // Puts `e` at index i and moves it down to its place.
+  void SiftDown(std::size_t i, Entry e) {
+    const std::size_t n = heap_.size();
+    while (true) {
+      const std::size_t first = kArity * i + 1;
+      if (first >= n) break;
+      const std::size_t end = std::min(first + kArity, n);
+      std::size_t best = first;
+      for (std::size_t k = first + 1; k < end; ++k)
+        if (Before(heap_[k], heap_[best])) best = k;
+      if (!Before(heap_[best], e)) break;
+      Place(i, heap_[best]);
+      i = best;
+    }
+    Place(i, e);
+  }
 
   std::vector<Entry> heap_;
+  std::vector<double> g_;                // per node: its g while it is in the list
+  std::vector<std::uint32_t> position_;  // per node: its index in heap_ while it is in the list
 };
 
 }  // namespace hybrid_astar_detail

@@ -1,7 +1,7 @@
 rteb_add_test(NAME rteb_hybrid_astar_tests
-  SOURCES reeds_shepp_test.cpp motion_primitives_test.cpp collision_checker_test.cpp hybrid_astar_test.cpp bin_index_test.cpp
+  SOURCES reeds_shepp_test.cpp motion_primitives_test.cpp collision_checker_test.cpp hybrid_astar_test.cpp bin_index_test.cpp open_list_test.cpp
   DEPS rteb::hybrid_astar)
 # The shared scenario worlds live in tests/support/.
 target_include_directories(rteb_hybrid_astar_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-# bin_index_test.cpp tests the search's private containers.
+# bin_index_test.cpp and open_list_test.cpp test the search's private containers.
 target_include_directories(rteb_hybrid_astar_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/hybrid_astar)
