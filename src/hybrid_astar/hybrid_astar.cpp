@@ -652,6 +652,8 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       // always inside a region the search has filled), the ray needs no collision check. This
       // only saves work: the loop below decides exactly as it would after a full trace.
       const std::size_t count = ray.primitives.size();
+      // (0 adds nothing: the sum is the same double.)
+      const double gear_switch = node.direction != 0 && node.direction != ray.direction ? o.gear_switch_penalty : 0.0;
       bool any = false;
       for (std::size_t j = 0; j < count; ++j) {
         const int pi = ray.primitives[j];
@@ -663,7 +665,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         ch.theta = WrapAngle(node.theta + p.curvature_per_m * p.arc_length_m);
         ch.g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
                o.steering_change_weight * std::abs(p.steering_rad - node.steering);
-        if (node.direction != 0 && node.direction != ray.direction) ch.g += o.gear_switch_penalty;
+        ch.g += gear_switch;
         any = any || ch.g < s.BinCost(ch.x, ch.y, ch.theta);
       }
       if (!any) continue;

@@ -73,7 +73,9 @@ class BinIndex {
 
   /// True when the dense array holds (ix, iy); false when such keys are hashed.
   bool IsDense(std::int64_t ix, std::int64_t iy) const {
-    return ix >= ix0_ && iy >= iy0_ && ix - ix0_ < nx_ && iy - iy0_ < ny_;
+    // (One unsigned comparison an axis: a key below the extent wraps to a huge offset.)
+    return static_cast<std::uint64_t>(ix - ix0_) < static_cast<std::uint64_t>(nx_) &&
+           static_cast<std::uint64_t>(iy - iy0_) < static_cast<std::uint64_t>(ny_);
   }
 
   /// The record of bin (ix, iy, it), it in [0, headings); when the bin is new, *inserted is true
