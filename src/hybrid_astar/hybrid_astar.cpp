@@ -151,7 +151,9 @@ struct HybridAStar::Impl {
   bool start_shot_tried = false;  // a failed shot from the start, tried before the 2-D field
   HybridAStarStatistics totals;  // of the search so far, over Plan and every Resume
   double bin_m = 0.5;
-  double heading_bin_rad = 0.0;
+  // Bins a metre and a radian: BinOf multiplies (a division per coordinate and child was a few
+  // per cent of the search).
+  double inv_bin = 2.0, inv_heading_bin = 1.0;
   double heuristic_scale = 1.0;  // lambda_heu * eta
   long long checks = 0;
 
@@ -301,11 +303,11 @@ struct HybridAStar::Impl {
     int it;
   };
   Bin BinOf(double x, double y, double theta) const {
-    // (theta + pi) / heading_bin_rad is in [0, heading_bins] here, where truncation is floor.
-    int it = static_cast<int>((theta + kPi) / heading_bin_rad);
+    // (theta + pi) * inv_heading_bin is in [0, heading_bins] here, where truncation is floor.
+    int it = static_cast<int>((theta + kPi) * inv_heading_bin);
     if (it >= options.heading_bins) it -= options.heading_bins;
     assert(it >= 0 && it < options.heading_bins && "BinOf: theta outside [-pi, pi]");
-    return {FloorToInt(x / bin_m), FloorToInt(y / bin_m), it};
+    return {FloorToInt(x * inv_bin), FloorToInt(y * inv_bin), it};
   }
   // std::floor as an integer for |v| < 2^62, without the library call (this build's baseline ISA
   // has no rounding instruction).
@@ -338,8 +340,8 @@ struct HybridAStar::Impl {
       lo_y = std::min(lo_y, p.y());
       hi_y = std::max(hi_y, p.y());
     }
-    const double ix0 = std::floor(lo_x / bin_m), iy0 = std::floor(lo_y / bin_m);
-    const double nx = std::floor(hi_x / bin_m) - ix0 + 1.0, ny = std::floor(hi_y / bin_m) - iy0 + 1.0;
+    const double ix0 = std::floor(lo_x * inv_bin), iy0 = std::floor(lo_y * inv_bin);
+    const double nx = std::floor(hi_x * inv_bin) - ix0 + 1.0, ny = std::floor(hi_y * inv_bin) - iy0 + 1.0;
     if (!(nx * ny <= 1e12 && std::abs(ix0) < 1e12 && std::abs(iy0) < 1e12)) {  // far beyond any dense array
       bins.Reset(0, 0, 0, 0, options.heading_bins);
       return;
@@ -513,7 +515,8 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   const double step = std::min(o.collision_step_m, 0.5 * bounds.resolution_m);
   s.PrepareRays(step);
   s.bin_m = SnapToResolution(o.xy_bin_m, bounds.resolution_m);
-  s.heading_bin_rad = kTwoPi / o.heading_bins;
+  s.inv_bin = 1.0 / s.bin_m;
+  s.inv_heading_bin = o.heading_bins / kTwoPi;
   s.start_shot_tried = false;
   if (o.heuristic != HybridAStarHeuristic::kPaper && o.analytic_shot_interval > 0) {
     // The 2-D field costs milliseconds; a free shot from the start makes it unnecessary.
