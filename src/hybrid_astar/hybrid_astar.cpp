@@ -111,6 +111,14 @@ struct Ray {
   std::vector<int> end_sample;   // per primitive, the sample at its end
   std::vector<RaySample> samples;
   std::vector<double> sample_s;  // samples[i].s, contiguous for the skips' searches
+  // Per primitive, what its child needs, side by side for the expansion loop: the end pose
+  // relative to the start (samples[end_sample[j]]), the heading change, the cost before the
+  // steering-change term, the steering and the primitive's index.
+  struct Step {
+    double dx, dy, dtheta, base_cost, steering;
+    int primitive;
+  };
+  std::vector<Step> steps;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -218,6 +226,14 @@ struct HybridAStar::Impl {
         int idx = 0;
         while (idx + 1 < static_cast<int>(r.samples.size()) && r.samples[static_cast<std::size_t>(idx)].s < len - 1e-9) ++idx;
         r.end_sample.push_back(idx);
+      }
+      r.steps.clear();
+      for (std::size_t j = 0; j < r.primitives.size(); ++j) {
+        const auto pi = static_cast<std::size_t>(r.primitives[j]);
+        const MotionPrimitive& p = primitives[pi];
+        const RaySample& q = r.samples[static_cast<std::size_t>(r.end_sample[j])];
+        r.steps.push_back({q.dx, q.dy, p.curvature_per_m * p.arc_length_m, primitive_base_cost[pi], p.steering_rad,
+                           r.primitives[j]});
       }
       end_clearance.resize(std::max(end_clearance.size(), r.end_sample.size()));
       children.resize(end_clearance.size());
@@ -659,15 +675,12 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       const double gear_switch = node.direction != 0 && node.direction != ray.direction ? o.gear_switch_penalty : 0.0;
       bool any = false;
       for (std::size_t j = 0; j < count; ++j) {
-        const int pi = ray.primitives[j];
-        const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
-        const RaySample& q = ray.samples[static_cast<std::size_t>(ray.end_sample[j])];
+        const Ray::Step& st = ray.steps[j];
         Child& ch = s.children[j];
-        ch.x = node.x + c * q.dx - sn * q.dy;
-        ch.y = node.y + sn * q.dx + c * q.dy;
-        ch.theta = WrapAngle(node.theta + p.curvature_per_m * p.arc_length_m);
-        ch.g = node.g + s.primitive_base_cost[static_cast<std::size_t>(pi)] +
-               o.steering_change_weight * std::abs(p.steering_rad - node.steering);
+        ch.x = node.x + c * st.dx - sn * st.dy;
+        ch.y = node.y + sn * st.dx + c * st.dy;
+        ch.theta = WrapAngle(node.theta + st.dtheta);
+        ch.g = node.g + st.base_cost + o.steering_change_weight * std::abs(st.steering - node.steering);
         ch.g += gear_switch;
         any = any || ch.g < s.BinCost(ch.x, ch.y, ch.theta);
       }
@@ -675,8 +688,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
       for (std::size_t j = 0; j < count; ++j) {
         if (ray.end_sample[j] >= free_count) break;
-        const int pi = ray.primitives[j];
-        const MotionPrimitive& p = s.primitives[static_cast<std::size_t>(pi)];
+        const Ray::Step& st = ray.steps[j];
         const double x = s.children[j].x, y = s.children[j].y, theta = s.children[j].theta, g = s.children[j].g;
         BinRecord* bin = s.GetBin(x, y, theta);
         // Closed or unreachable (g = -inf), or already reached at no higher cost.
@@ -688,9 +700,9 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
           existing.y = y;
           existing.theta = theta;
           existing.g = g;
-          existing.steering = p.steering_rad;
+          existing.steering = st.steering;
           existing.parent = current;
-          existing.primitive = pi;
+          existing.primitive = st.primitive;
           existing.direction = static_cast<std::int8_t>(ray.direction);
           existing.clearance = s.end_clearance[j];
           bin->g = g;
@@ -708,9 +720,9 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         child.theta = theta;
         child.g = g;
         child.f = g + h;
-        child.steering = p.steering_rad;
+        child.steering = st.steering;
         child.parent = current;
-        child.primitive = pi;
+        child.primitive = st.primitive;
         child.direction = static_cast<std::int8_t>(ray.direction);
         child.clearance = s.end_clearance[j];
         bin->g = g;
