@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -209,6 +210,7 @@ class OpenList {
       g_.resize(std::max<std::size_t>(n + 1, 2 * g_.size()));
       position_.resize(g_.size());
     }
+    assert(!Contains(node) && "OpenList::Push: the node is already in the list");
     g_[n] = g;
     heap_.push_back({f, node});
     SiftUp(heap_.size() - 1, heap_.back());
@@ -217,6 +219,7 @@ class OpenList {
   /// Changes the key of `node`, which is in the list, to (f, g). (A cheaper path to a bin can
   /// move its node to a pose farther from the goal, so f may rise while g falls.)
   void Update(double f, double g, int node) {
+    assert(Contains(node) && "OpenList::Update: the node is not in the list");
     const auto n = static_cast<std::size_t>(node);
     const std::size_t i = position_[n];
     const Entry old = heap_[i];
@@ -225,6 +228,12 @@ class OpenList {
     const Entry e{f, node};
     if (f < old.f || (f == old.f && g > old_g)) SiftUp(i, e);
     else SiftDown(i, e);
+  }
+
+  /// True when `node` is in the list.
+  bool Contains(int node) const {
+    const auto n = static_cast<std::size_t>(node);
+    return n < position_.size() && position_[n] < heap_.size() && heap_[position_[n]].node == node;
   }
 
   /// Removes and returns the node with the least key, or -1 when the list is empty.

@@ -337,6 +337,42 @@ TEST(HybridAStarScenarios, GearSwitchPenaltyRemovesDirectionChanges) {
   EXPECT_FALSE(HasReverse(penalised.result.path));
 }
 
+TEST(HybridAStarScenarios, TheFirstMoveIsNotAGearSwitch) {
+  // The goal 3 m straight behind the start: reversing from the start changes no gear, so the
+  // penalty must not be charged (the start has no direction yet).
+  HybridAStar::Options o;
+  o.analytic_shot_interval = 0;
+  o.gear_switch_penalty = 10.0;
+  Scenario s = testing::Open();
+  s.start = Pose2(10.0, 10.0, 0.0);
+  s.goal = Pose2(7.0, 10.0, 0.0);
+  const World w(s);
+  const Planned p = PlanIn(w, o);
+  ExpectGoodPath(w, p);
+  EXPECT_TRUE(HasReverse(p.result.path));
+  EXPECT_EQ(p.result.statistics.direction_changes, 0);
+  EXPECT_LT(p.result.statistics.path_cost, o.gear_switch_penalty) << p.result.BriefReport();
+}
+
+TEST(HybridAStarScenarios, AStartHeadingOfPiIsInTheLastHeadingBin) {
+  // theta = pi maps to (theta + pi) / bin = heading_bins exactly, which wraps to bin 0; the
+  // children's headings then straddle the wrap. With and without shots.
+  for (const double theta : {kPi, -kPi, std::nextafter(kPi, 0.0)}) {
+    for (const int shots : {5, 0}) {
+      SCOPED_TRACE("start heading " + std::to_string(theta) + ", shot interval " + std::to_string(shots));
+      HybridAStar::Options o;
+      o.analytic_shot_interval = shots;
+      o.goal_position_tolerance_m = 0.3;
+      o.goal_heading_tolerance_rad = 0.2;
+      Scenario s = testing::Open();
+      s.start = Pose2(12.0, 10.0, theta);
+      s.goal = Pose2(4.0, 12.0, kPi);
+      const World w(s);
+      ExpectGoodPath(w, PlanIn(w, o));
+    }
+  }
+}
+
 TEST(HybridAStarScenarios, SearchTreeIsRecordedOnRequest) {
   const World w(testing::WallGap());
   HybridAStar::Options o;

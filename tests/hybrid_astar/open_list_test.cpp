@@ -32,6 +32,21 @@ TEST(OpenList, PopsInKeyOrderWithTiesBrokenByGThenNode) {
   EXPECT_EQ(open.Pop(), -1);
 }
 
+TEST(OpenList, ContainsTheOpenNodesOnly) {
+  OpenList open;
+  EXPECT_FALSE(open.Contains(0));
+  open.Push(1.0, 0.0, 0);
+  open.Push(2.0, 0.0, 1);
+  EXPECT_TRUE(open.Contains(0));
+  EXPECT_TRUE(open.Contains(1));
+  EXPECT_FALSE(open.Contains(2));
+  EXPECT_EQ(open.Pop(), 0);
+  EXPECT_FALSE(open.Contains(0));
+  EXPECT_TRUE(open.Contains(1));
+  open.Clear();
+  EXPECT_FALSE(open.Contains(1));
+}
+
 TEST(OpenList, UpdateMovesANodeUpOrDown) {
   OpenList open;
   for (int n = 0; n < 20; ++n) open.Push(10.0 + n, 1.0, n);
@@ -51,8 +66,8 @@ TEST(OpenList, UpdateMovesANodeUpOrDown) {
 TEST(OpenList, MatchesAnOrderedSetUnderRandomOperations) {
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> small(0, 15), op(0, 9);
-  for (int round = 0; round < 2; ++round) {
-    OpenList open;
+  OpenList open;  // one list for every round: Clear must forget the last round's nodes
+  for (int round = 0; round < 3; ++round) {
     open.Clear();
     std::set<Key> reference;
     std::vector<Key> key_of;  // per node, its current key while it is open
@@ -82,6 +97,7 @@ TEST(OpenList, MatchesAnOrderedSetUnderRandomOperations) {
         live.erase(std::find(live.begin(), live.end(), node));
       }
     }
+    if (round == 1) continue;  // leaves nodes in the list for Clear to forget
     while (!reference.empty()) {
       ASSERT_EQ(open.Pop(), std::get<2>(*reference.begin()));
       reference.erase(reference.begin());
