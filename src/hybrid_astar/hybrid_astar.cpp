@@ -574,13 +574,12 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     n.y = start.y();
     n.theta = start.theta();
     n.g = 0.0;
-    n.f = s.Heuristic(n.x, n.y, n.theta);
     n.clearance = start_clearance;
     s.nodes.push_back(n);
     BinRecord* bin = s.GetBin(n.x, n.y, n.theta);
     bin->g = n.g;
     bin->node = 0;
-    s.open.Push(n.f, n.g, 0);
+    s.open.Push(s.Heuristic(n.x, n.y, n.theta), n.g, 0);
     result.statistics.nodes_generated = 1;
     result.statistics.analytic_shots = s.start_shot_tried ? 1 : 0;
   }
@@ -693,43 +692,34 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         BinRecord* bin = s.GetBin(x, y, theta);
         // Closed or unreachable (g = -inf), or already reached at no higher cost.
         if (!(g < bin->g)) continue;
-        if (bin->node >= 0) {
-          Node& existing = s.nodes[static_cast<std::size_t>(bin->node)];
-          existing.f = g + s.Heuristic(x, y, theta);
-          existing.x = x;
-          existing.y = y;
-          existing.theta = theta;
-          existing.g = g;
-          existing.steering = st.steering;
-          existing.parent = current;
-          existing.primitive = st.primitive;
-          existing.direction = static_cast<std::int8_t>(ray.direction);
-          existing.clearance = s.end_clearance[j];
-          bin->g = g;
-          s.open.Update(existing.f, existing.g, bin->node);
-          continue;
-        }
         const double h = s.Heuristic(x, y, theta);
-        if (!std::isfinite(h)) {  // the 2-D search says the goal is unreachable from here
+        const bool is_new = bin->node < 0;
+        if (is_new && !std::isfinite(h)) {  // the 2-D search says the goal is unreachable from here
           bin->g = -std::numeric_limits<double>::infinity();
           continue;
         }
-        Node child;
-        child.x = x;
-        child.y = y;
-        child.theta = theta;
-        child.g = g;
-        child.f = g + h;
-        child.steering = st.steering;
-        child.parent = current;
-        child.primitive = st.primitive;
-        child.direction = static_cast<std::int8_t>(ray.direction);
-        child.clearance = s.end_clearance[j];
+        if (is_new) {
+          bin->node = static_cast<std::int32_t>(s.nodes.size());
+          s.nodes.emplace_back();
+        }
+        // A new node, or the bin's open node moved to this cheaper pose.
+        Node& n = s.nodes[static_cast<std::size_t>(bin->node)];
+        n.x = x;
+        n.y = y;
+        n.theta = theta;
+        n.g = g;
+        n.steering = st.steering;
+        n.clearance = s.end_clearance[j];
+        n.parent = current;
+        n.primitive = st.primitive;
+        n.direction = static_cast<std::int8_t>(ray.direction);
         bin->g = g;
-        bin->node = static_cast<std::int32_t>(s.nodes.size());
-        s.nodes.push_back(child);
-        s.open.Push(child.f, child.g, bin->node);
-        ++stats.nodes_generated;
+        if (is_new) {
+          s.open.Push(g + h, g, bin->node);
+          ++stats.nodes_generated;
+        } else {
+          s.open.Update(g + h, g, bin->node);
+        }
       }
     }
   }

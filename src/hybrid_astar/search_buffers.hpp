@@ -15,7 +15,7 @@ namespace hybrid_astar_detail {
 /// A search node: a continuous pose in its (x, y, theta) bin, with the control that reached it.
 struct Node {
   double x = 0.0, y = 0.0, theta = 0.0;
-  double g = 0.0, f = 0.0;
+  double g = 0.0;  // cost from the start (its f = g + h lives in the open list)
   double steering = 0.0;
   double clearance = 0.0;  // certified free distance of the body at this pose (>= 0), metres
   int parent = -1;        // node index, -1 for the start
