@@ -2,12 +2,17 @@
 // per iteration against a prebuilt distance map (building the map is the distance-map
 // component's cost, measured there). Counters: expansions, path length, direction changes and
 // whether the plan succeeded (1) — a failed plan is reported, never hidden.
+// BM_ReedsSheppShortest times the analytic shot's path alone over fixed random pose pairs.
 #include <memory>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
+#include "rteb/hybrid_astar/reeds_shepp.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "support/scenario_worlds.hpp"
 
@@ -38,6 +43,28 @@ void RunScenario(benchmark::State& state, const std::string& name, HybridAStarHe
   state.counters["direction_changes"] = result.statistics.direction_changes;
   state.counters["by_shot"] = result.statistics.goal_by_analytic_shot ? 1.0 : 0.0;
 }
+
+// Shortest over 1024 fixed pose pairs within 12 turning radii of each other (the shots of
+// wall50's search are up to ~6 radii long); reported per call.
+void BM_ReedsSheppShortest(benchmark::State& state) {
+  const double radius = 7.46;  // wall50's car: wheelbase 2 m, 15 degrees of steering
+  const ReedsShepp rs(radius);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> position(-12.0 * radius, 12.0 * radius), heading(-3.14159, 3.14159);
+  std::vector<std::pair<Pose2, Pose2>> pairs;
+  for (int i = 0; i < 1024; ++i)
+    pairs.emplace_back(Pose2(position(rng), position(rng), heading(rng)), Pose2(position(rng), position(rng), heading(rng)));
+  std::size_t i = 0;
+  double total = 0.0;
+  for (auto _ : state) {
+    const ReedsSheppPath path = rs.Shortest(pairs[i].first, pairs[i].second);
+    total += path.length_m;
+    benchmark::DoNotOptimize(total);
+    i = (i + 1) & 1023;
+  }
+  state.counters["mean_length_m"] = total / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ReedsSheppShortest)->Unit(benchmark::kMicrosecond);
 
 const char* const kScenarios[] = {"open", "wall_gap", "narrow_gap", "parallel_park", "u_turn", "open50", "wall50"};
 

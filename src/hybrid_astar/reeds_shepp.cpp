@@ -22,11 +22,22 @@ namespace {
 using Type = ReedsSheppSegmentType;
 constexpr double kEps = 1e-10;
 constexpr double kHalfPi = kPi / 2.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// sin(phi) and cos(phi) of a formula's phi, computed once per symmetry instead of in every
-// formula.
-struct SinCos {
-  double sin, cos;
+// The goal as one formula sees it, (x, y, phi), with the centres of the goal's turning circles
+// relative to the start's left one, where every formula starts: the left circle's centre
+// (lx, ly) = (x - sin phi, y - 1 + cos phi) in polar form (lr, ltheta), the right one's
+// (rx, ry) = (x + sin phi, y - 1 - cos phi) with its distance rr. ForEachWord computes them once
+// per symmetric variant instead of in every formula (a time flip mirrors both centres in x,
+// which keeps their distances), and with them the terms that depend on the distances alone:
+// for lr >= 2, ls = sqrt(lr^2 - 4) and l_angle = atan2(ls, -2) (formula 8.9); for rr^2 >= 4,
+// rs = sqrt(rr^2 - 4) (8.2, 8.11) and r_angle = atan2(2, rs) (8.2); for rr >= 2,
+// r_normal = atan2(rx, -ry), the direction of (-ry, rx) (8.10), whose flip is its negative
+// (atan2 is odd in its first argument). NaN where unused.
+struct Frame {
+  double phi;
+  double lx, ly, lr, ltheta, ls, l_angle;
+  double rx, ry, rr, rs, r_angle, r_normal;
 };
 
 // A word with unit turning radius: letters and signed lengths (radians for arcs).
@@ -36,17 +47,11 @@ struct UnitWord {
   void Push(Type type, double length) { seg[static_cast<std::size_t>(n++)] = {type, length}; }
 };
 
-void Polar(double x, double y, double* r, double* theta) {
-  *r = std::hypot(x, y);
-  *theta = std::atan2(y, x);
-}
-
 // ---- Formula 8.1: L+ S+ L+ ----
-bool LpSpLp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  double u, t;
-  Polar(x - sc.sin, y - 1.0 + sc.cos, &u, &t);
+bool LpSpLp(const Frame& f, UnitWord* w) {
+  const double u = f.lr, t = f.ltheta;
   if (t < -kEps) return false;
-  const double v = WrapAngle(phi - t);
+  const double v = WrapAngle(f.phi - t);
   if (v < -kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kStraight, u);
@@ -55,15 +60,13 @@ bool LpSpLp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.2: L+ S+ R+ ----
-bool LpSpRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double px = x + sc.sin, py = y - 1.0 - sc.cos;
-  const double r1 = std::hypot(px, py);
-  const double r1sq = r1 * r1;
+bool LpSpRp(const Frame& f, UnitWord* w) {
+  const double r1sq = f.rr * f.rr;
   if (r1sq < 4.0) return false;
-  const double t1 = std::atan2(py, px);  // (Polar, after the test that needs only r1)
-  const double u = std::sqrt(r1sq - 4.0);
-  const double t = WrapAngle(t1 + std::atan2(2.0, u));
-  const double v = WrapAngle(t - phi);
+  const double t1 = std::atan2(f.ry, f.rx);  // (only here, and after the test that needs only rr)
+  const double u = f.rs;
+  const double t = WrapAngle(t1 + f.r_angle);
+  const double v = WrapAngle(t - f.phi);
   if (t < -kEps || v < -kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kStraight, u);
@@ -72,14 +75,11 @@ bool LpSpRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.3: L+ R- L (C|C|C and C|CC, the sign of the last arc free) ----
-bool LpRmL(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double px = x - sc.sin, py = y - 1.0 + sc.cos;
-  const double r = std::hypot(px, py);
-  if (r > 4.0) return false;
-  const double theta = std::atan2(py, px);
-  const double u = -2.0 * std::asin(0.25 * r);
-  const double t = WrapAngle(theta + 0.5 * u + kPi);
-  const double v = WrapAngle(phi - t + u);
+bool LpRmL(const Frame& f, UnitWord* w) {
+  if (f.lr > 4.0) return false;
+  const double u = -2.0 * std::asin(0.25 * f.lr);
+  const double t = WrapAngle(f.ltheta + 0.5 * u + kPi);
+  const double v = WrapAngle(f.phi - t + u);
   if (t < -kEps || u > kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, u);
@@ -99,13 +99,12 @@ void TauOmega(double u, double v, double xi, double eta, double phi, double* tau
 }
 
 // ---- Formula 8.7: L+ R+u L-u R- (CCu|CuC) ----
-bool LpRupLumRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  const double rho = 0.25 * (2.0 + std::hypot(xi, eta));
+bool LpRupLumRm(const Frame& f, UnitWord* w) {
+  const double rho = 0.25 * (2.0 + f.rr);
   if (rho > 1.0) return false;
   const double u = std::acos(rho);
   double t, v;
-  TauOmega(u, -u, xi, eta, phi, &t, &v);
+  TauOmega(u, -u, f.rx, f.ry, f.phi, &t, &v);
   if (t < -kEps || v > kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, u);
@@ -115,14 +114,13 @@ bool LpRupLumRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.8: L+ R-u L-u R+ (C|CuCu|C) ----
-bool LpRumLumRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  const double rho = (20.0 - xi * xi - eta * eta) / 16.0;
+bool LpRumLumRp(const Frame& f, UnitWord* w) {
+  const double rho = (20.0 - f.rx * f.rx - f.ry * f.ry) / 16.0;
   if (rho < 0.0 || rho > 1.0) return false;
   const double u = -std::acos(rho);
   if (u < -kHalfPi) return false;
   double t, v;
-  TauOmega(u, u, xi, eta, phi, &t, &v);
+  TauOmega(u, u, f.rx, f.ry, f.phi, &t, &v);
   if (t < -kEps || v < -kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, u);
@@ -132,15 +130,12 @@ bool LpRumLumRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.9: L+ R-pi/2 S- L- (C|C pi/2 S C) ----
-bool LpRmSmLm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double px = x - sc.sin, py = y - 1.0 + sc.cos;
-  const double rho = std::hypot(px, py);
+bool LpRmSmLm(const Frame& f, UnitWord* w) {
+  const double rho = f.lr;
   if (rho < 2.0) return false;
-  const double theta = std::atan2(py, px);
-  const double r = std::sqrt(rho * rho - 4.0);
-  const double u = 2.0 - r;
-  const double t = WrapAngle(theta + std::atan2(r, -2.0));
-  const double v = WrapAngle(phi - kHalfPi - t);
+  const double u = 2.0 - f.ls;
+  const double t = WrapAngle(f.ltheta + f.l_angle);
+  const double v = WrapAngle(f.phi - kHalfPi - t);
   if (t < -kEps || u > kEps || v > kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, -kHalfPi);
@@ -150,13 +145,12 @@ bool LpRmSmLm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.10: L+ R-pi/2 S- R- (C|C pi/2 S C) ----
-bool LpRmSmRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  const double rho = std::hypot(-eta, xi);
+bool LpRmSmRm(const Frame& f, UnitWord* w) {
+  const double rho = f.rr;
   if (rho < 2.0) return false;
-  const double t = std::atan2(xi, -eta);
+  const double t = f.r_normal;
   const double u = 2.0 - rho;
-  const double v = WrapAngle(t + kHalfPi - phi);
+  const double v = WrapAngle(t + kHalfPi - f.phi);
   if (t < -kEps || u > kEps || v > kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, -kHalfPi);
@@ -166,14 +160,14 @@ bool LpRmSmRm(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
 }
 
 // ---- Formula 8.11: L+ R-pi/2 S- L-pi/2 R+ (C|C pi/2 S C pi/2|C) ----
-bool LpRmSLmRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
-  const double xi = x + sc.sin, eta = y - 1.0 - sc.cos;
-  const double rho = std::hypot(xi, eta);
+bool LpRmSLmRp(const Frame& f, UnitWord* w) {
+  const double xi = f.rx, eta = f.ry;
+  const double rho = f.rr;
   if (rho < 2.0) return false;
-  const double u = 4.0 - std::sqrt(rho * rho - 4.0);
+  const double u = 4.0 - f.rs;
   if (u > kEps) return false;
   const double t = WrapAngle(std::atan2((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta));
-  const double v = WrapAngle(t - phi);
+  const double v = WrapAngle(t - f.phi);
   if (t < -kEps || v < -kEps) return false;
   w->Push(Type::kLeft, t);
   w->Push(Type::kRight, -kHalfPi);
@@ -183,7 +177,7 @@ bool LpRmSLmRp(double x, double y, double phi, const SinCos& sc, UnitWord* w) {
   return true;
 }
 
-using Formula = bool (*)(double, double, double, const SinCos&, UnitWord*);
+using Formula = bool (*)(const Frame&, UnitWord*);
 
 struct FormulaEntry {
   Formula formula;
@@ -212,17 +206,54 @@ template <typename Visitor>
 void ForEachWord(double x, double y, double phi, Visitor&& visit) {
   const double sp = std::sin(phi), cp = std::cos(phi);
   const double xb = x * cp + y * sp, yb = x * sp - y * cp;
-  const SinCos plus{sp, cp}, minus{std::sin(-phi), std::cos(-phi)};
+  // frames[backwards][flip][reflect]: the variant (qx, qy, qphi) = (+-bx, +-by, +-phi), whose
+  // sin qphi is -sp when exactly one of flip and reflect is set (sin is odd, cos even, also in
+  // floating point). A flip negates qx and sin qphi, so it negates lx and rx exactly, and hypot
+  // ignores signs: the distances come from the unflipped variant.
+  Frame frames[2][2][2];
+  for (int backwards = 0; backwards < 2; ++backwards) {
+    const double bx = backwards ? xb : x, by = backwards ? yb : y;
+    for (int reflect = 0; reflect < 2; ++reflect) {
+      double lr = 0.0, rr = 0.0, ls = kNaN, l_angle = kNaN, rs = kNaN, r_angle = kNaN, r_normal = kNaN;
+      for (int flip = 0; flip < 2; ++flip) {
+        Frame& f = frames[backwards][flip][reflect];
+        const double qx = flip ? -bx : bx, qy = reflect ? -by : by;
+        const double sin_q = (flip != reflect) ? -sp : sp;
+        f.phi = (flip != reflect) ? -phi : phi;
+        f.lx = qx - sin_q;
+        f.ly = qy - 1.0 + cp;
+        f.rx = qx + sin_q;
+        f.ry = qy - 1.0 - cp;
+        if (flip == 0) {
+          lr = std::hypot(f.lx, f.ly);
+          rr = std::hypot(f.rx, f.ry);
+          if (lr >= 2.0) {
+            ls = std::sqrt(lr * lr - 4.0);
+            l_angle = std::atan2(ls, -2.0);
+          }
+          if (rr * rr >= 4.0) {
+            rs = std::sqrt(rr * rr - 4.0);
+            if (!backwards) r_angle = std::atan2(2.0, rs);  // (8.2 has no backwards variant)
+          }
+          if (rr >= 2.0) r_normal = std::atan2(f.rx, -f.ry);
+        }
+        f.lr = lr;
+        f.ls = ls;
+        f.l_angle = l_angle;
+        f.rr = rr;
+        f.rs = rs;
+        f.r_angle = r_angle;
+        f.r_normal = flip ? -r_normal : r_normal;
+        f.ltheta = std::atan2(f.ly, f.lx);
+      }
+    }
+  }
   for (const FormulaEntry& entry : kFormulas) {
     for (int backwards = 0; backwards < (entry.also_backwards ? 2 : 1); ++backwards) {
-      const double bx = backwards ? xb : x, by = backwards ? yb : y;
       for (int flip = 0; flip < 2; ++flip) {
         for (int reflect = 0; reflect < 2; ++reflect) {
           UnitWord w;
-          const double qx = flip ? -bx : bx;
-          const double qy = reflect ? -by : by;
-          const double qphi = (flip != reflect) ? -phi : phi;
-          if (!entry.formula(qx, qy, qphi, (flip != reflect) ? minus : plus, &w)) continue;
+          if (!entry.formula(frames[backwards][flip][reflect], &w)) continue;
           for (int i = 0; i < w.n; ++i) {
             auto& s = w.seg[static_cast<std::size_t>(i)];
             if (flip) s.length_m = -s.length_m;
