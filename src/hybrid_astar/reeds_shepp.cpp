@@ -208,44 +208,41 @@ void ForEachWord(double x, double y, double phi, Visitor&& visit) {
   const double xb = x * cp + y * sp, yb = x * sp - y * cp;
   // frames[backwards][flip][reflect]: the variant (qx, qy, qphi) = (+-bx, +-by, +-phi), whose
   // sin qphi is -sp when exactly one of flip and reflect is set (sin is odd, cos even, also in
-  // floating point). A flip negates qx and sin qphi, so it negates lx and rx exactly, and hypot
-  // ignores signs: the distances come from the unflipped variant.
+  // floating point).
   Frame frames[2][2][2];
   for (int backwards = 0; backwards < 2; ++backwards) {
     const double bx = backwards ? xb : x, by = backwards ? yb : y;
     for (int reflect = 0; reflect < 2; ++reflect) {
-      double lr = 0.0, rr = 0.0, ls = kNaN, l_angle = kNaN, rs = kNaN, r_angle = kNaN, r_normal = kNaN;
-      for (int flip = 0; flip < 2; ++flip) {
-        Frame& f = frames[backwards][flip][reflect];
-        const double qx = flip ? -bx : bx, qy = reflect ? -by : by;
-        const double sin_q = (flip != reflect) ? -sp : sp;
-        f.phi = (flip != reflect) ? -phi : phi;
-        f.lx = qx - sin_q;
-        f.ly = qy - 1.0 + cp;
-        f.rx = qx + sin_q;
-        f.ry = qy - 1.0 - cp;
-        if (flip == 0) {
-          lr = std::hypot(f.lx, f.ly);
-          rr = std::hypot(f.rx, f.ry);
-          if (lr >= 2.0) {
-            ls = std::sqrt(lr * lr - 4.0);
-            l_angle = std::atan2(ls, -2.0);
-          }
-          if (rr * rr >= 4.0) {
-            rs = std::sqrt(rr * rr - 4.0);
-            if (!backwards) r_angle = std::atan2(2.0, rs);  // (8.2 has no backwards variant)
-          }
-          if (rr >= 2.0) r_normal = std::atan2(f.rx, -f.ry);
-        }
-        f.lr = lr;
-        f.ls = ls;
-        f.l_angle = l_angle;
-        f.rr = rr;
-        f.rs = rs;
-        f.r_angle = r_angle;
-        f.r_normal = flip ? -r_normal : r_normal;
-        f.ltheta = std::atan2(f.ly, f.lx);
+      Frame& f = frames[backwards][0][reflect];
+      const double qy = reflect ? -by : by, sin_q = reflect ? -sp : sp;
+      f.phi = reflect ? -phi : phi;
+      f.lx = bx - sin_q;
+      f.ly = qy - 1.0 + cp;
+      f.rx = bx + sin_q;
+      f.ry = qy - 1.0 - cp;
+      f.lr = std::hypot(f.lx, f.ly);
+      f.rr = std::hypot(f.rx, f.ry);
+      f.ltheta = std::atan2(f.ly, f.lx);
+      f.ls = f.l_angle = f.rs = f.r_angle = f.r_normal = kNaN;
+      if (f.lr >= 2.0) {
+        f.ls = std::sqrt(f.lr * f.lr - 4.0);
+        f.l_angle = std::atan2(f.ls, -2.0);
       }
+      if (f.rr * f.rr >= 4.0) {
+        f.rs = std::sqrt(f.rr * f.rr - 4.0);
+        if (!backwards) f.r_angle = std::atan2(2.0, f.rs);  // (8.2 has no backwards variant)
+      }
+      if (f.rr >= 2.0) f.r_normal = std::atan2(f.rx, -f.ry);
+      // The time flip negates qx and sin qphi, hence lx and rx (exactly) and qphi; hypot ignores
+      // signs, so the distances and the terms of the distances stay, and atan2 is odd in its
+      // first argument.
+      Frame& flipped = frames[backwards][1][reflect];
+      flipped = f;
+      flipped.phi = -f.phi;
+      flipped.lx = -f.lx;
+      flipped.rx = -f.rx;
+      flipped.ltheta = std::atan2(flipped.ly, flipped.lx);
+      flipped.r_normal = -f.r_normal;
     }
   }
   for (const FormulaEntry& entry : kFormulas) {
