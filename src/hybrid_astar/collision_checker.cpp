@@ -78,6 +78,37 @@ double CircleFootprintChecker::InsideMargin(double x_m, double y_m) const {
 
 double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_theta, double sin_theta) const {
   const double slack = error_m_ + options_.safety_margin_m;
+  if (map_ != nullptr) {
+    // The body in the map's own frame, transformed once: each circle then needs no rotation
+    // for the border test nor for the grid look-up.
+    const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+    const double u = bounds_cos_ * dx + bounds_sin_ * dy, v = -bounds_sin_ * dx + bounds_cos_ * dy;
+    const double c = bounds_cos_ * cos_theta + bounds_sin_ * sin_theta;
+    const double s = -bounds_sin_ * cos_theta + bounds_cos_ * sin_theta;
+    const double width = bounds_.width_m, height = bounds_.height_m;
+    auto inside = [width, height](double cu, double cv) {
+      return std::min(std::min(cu, width - cu), std::min(cv, height - cv));
+    };
+    {
+      const double cu = u + c * bounding_.center_m.x(), cv = v + s * bounding_.center_m.x();
+      const double margin = inside(cu, cv);
+      if (margin >= bounding_.radius_m) {
+        const double free = std::min(map_->ObstacleDistanceAtMapFrame(cu, cv) - slack, margin) - bounding_.radius_m;
+        if (free >= 0.0) return free;
+      }
+    }
+    double free = 1e300;
+    for (const Circle& circle : circles_) {
+      const double cu = u + c * circle.center_m.x() - s * circle.center_m.y();
+      const double cv = v + s * circle.center_m.x() + c * circle.center_m.y();
+      const double margin = inside(cu, cv) - circle.radius_m;
+      if (margin < 0.0) return margin;
+      const double d = std::min(map_->ObstacleDistanceAtMapFrame(cu, cv) - slack - circle.radius_m, margin);
+      if (d < 0.0) return d;
+      free = std::min(free, d);
+    }
+    return free;
+  }
   {
     const double cx = x_m + cos_theta * bounding_.center_m.x();
     const double cy = y_m + sin_theta * bounding_.center_m.x();

@@ -13,6 +13,7 @@
 #include "rteb/core/angle.hpp"
 #include "rteb/hybrid_astar/arc.hpp"
 #include "rteb/hybrid_astar/reeds_shepp.hpp"
+#include "search_kernels.hpp"
 #include "search_buffers.hpp"
 
 namespace rteb {
@@ -111,14 +112,9 @@ struct Ray {
   std::vector<int> end_sample;   // per primitive, the sample at its end
   std::vector<RaySample> samples;
   std::vector<double> sample_s;  // samples[i].s, contiguous for the skips' searches
-  // Per primitive, what its child needs, side by side for the expansion loop: the end pose
-  // relative to the start (samples[end_sample[j]]), the heading change, the cost before the
-  // steering-change term, the steering and the primitive's index.
-  struct Step {
-    double dx, dy, dtheta, base_cost, steering;
-    int primitive;
-  };
-  std::vector<Step> steps;
+  // The ray's children in the expansion's child table (HybridAStar::Impl::ChildTable): the
+  // j-th primitive's child is first_child + j.
+  int first_child = 0;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -146,10 +142,30 @@ struct HybridAStar::Impl {
   ObstacleHeuristic obstacle;
   std::vector<int> chain;
   std::vector<double> end_clearance;  // TraceRay's output, one per primitive of the ray
-  struct Child {
-    double x, y, theta, g;
+  // A pose's (x, y, theta) bin, as integer coordinates.
+  struct Bin {
+    std::int64_t ix, iy;
+    int it;
   };
-  std::vector<Child> children;  // the current ray's children, one per primitive
+  // Every primitive's child constants, ray after ray (Ray::first_child is a ray's first), side
+  // by side so that an expansion's first pass runs over all of its children in one loop.
+  struct ChildTable {
+    std::vector<double> dx, dy, dtheta, base_cost, steering;
+    std::vector<double> forward;  // 1 for a forward child, 0 for a backward one
+    double max_abs_dtheta = 0.0;
+  } table;
+  // The current expansion's children, indexed as the table: pose, cost and the bin's dense slot
+  // in the index (-1 when the bin is hashed).
+  struct Children {
+    std::vector<double> x, y, theta, g, slot;
+    void Resize(std::size_t n) {
+      x.resize(n);
+      y.resize(n);
+      theta.resize(n);
+      g.resize(n);
+      slot.resize(n);
+    }
+  } children;
 
   // Per-search state (kept so that a search whose budget ran out can be resumed).
   const CollisionChecker* checker = nullptr;
@@ -227,17 +243,28 @@ struct HybridAStar::Impl {
         while (idx + 1 < static_cast<int>(r.samples.size()) && r.samples[static_cast<std::size_t>(idx)].s < len - 1e-9) ++idx;
         r.end_sample.push_back(idx);
       }
-      r.steps.clear();
+      end_clearance.resize(std::max(end_clearance.size(), r.end_sample.size()));
+    }
+    // The child table: per primitive, its end pose relative to the start (the ray's sample at
+    // its end), heading change, cost before the steering-change term, steering and direction.
+    table = ChildTable();
+    for (Ray& r : rays) {
+      r.first_child = static_cast<int>(table.dx.size());
       for (std::size_t j = 0; j < r.primitives.size(); ++j) {
         const auto pi = static_cast<std::size_t>(r.primitives[j]);
         const MotionPrimitive& p = primitives[pi];
         const RaySample& q = r.samples[static_cast<std::size_t>(r.end_sample[j])];
-        r.steps.push_back({q.dx, q.dy, p.curvature_per_m * p.arc_length_m, primitive_base_cost[pi], p.steering_rad,
-                           r.primitives[j]});
+        const double dtheta = p.curvature_per_m * p.arc_length_m;
+        table.dx.push_back(q.dx);
+        table.dy.push_back(q.dy);
+        table.dtheta.push_back(dtheta);
+        table.base_cost.push_back(primitive_base_cost[pi]);
+        table.steering.push_back(p.steering_rad);
+        table.forward.push_back(r.direction > 0 ? 1.0 : 0.0);
+        table.max_abs_dtheta = std::max(table.max_abs_dtheta, std::abs(dtheta));
       }
-      end_clearance.resize(std::max(end_clearance.size(), r.end_sample.size()));
-      children.resize(end_clearance.size());
     }
+    children.Resize(table.dx.size());
   }
 
   // Number of consecutive collision-free samples of `ray` from the node's pose, using the
@@ -314,10 +341,6 @@ struct HybridAStar::Impl {
   }
 
   // The (x, y, theta) bin of a pose, as integer coordinates; theta in [-pi, pi].
-  struct Bin {
-    std::int64_t ix, iy;
-    int it;
-  };
   Bin BinOf(double x, double y, double theta) const {
     // (theta + pi) * inv_heading_bin is in [0, heading_bins] here, where truncation is floor.
     int it = static_cast<int>((theta + kPi) * inv_heading_bin);
@@ -331,11 +354,60 @@ struct HybridAStar::Impl {
     const auto i = static_cast<std::int64_t>(v);
     return static_cast<double>(i) > v ? i - 1 : i;
   }
-  // The cost g of a pose's bin when the bin is in use, otherwise +infinity (see BinRecord).
-  double BinCost(double x, double y, double theta) const {
-    const Bin b = BinOf(x, y, theta);
+  // An expansion's first pass: every child's pose, cost g and bin, from the node and the cosine
+  // c and sine sn of its heading (search_kernels.hpp).
+  void ComputeChildren(const Node& node, double c, double sn) {
+    hybrid_astar_detail::ChildKernelInput in;
+    in.x = node.x;
+    in.y = node.y;
+    in.theta = node.theta;
+    in.g = node.g;
+    in.steering = node.steering;
+    in.cos_theta = c;
+    in.sin_theta = sn;
+    // (0 adds nothing: the sum is the same double.)
+    in.to_forward = node.direction < 0 ? options.gear_switch_penalty : 0.0;
+    in.to_backward = node.direction > 0 ? options.gear_switch_penalty : 0.0;
+    in.steering_change_weight = options.steering_change_weight;
+    in.inv_bin = inv_bin;
+    in.inv_heading_bin = inv_heading_bin;
+    in.heading_bins = options.heading_bins;
+    in.box_x0 = static_cast<double>(bins.dense_x0());
+    in.box_y0 = static_cast<double>(bins.dense_y0());
+    in.box_nx = static_cast<double>(bins.dense_nx());
+    in.box_ny = static_cast<double>(bins.dense_ny());
+    const hybrid_astar_detail::ChildKernelArrays arrays{
+        table.dx.data(),  table.dy.data(),  table.dtheta.data(),  table.base_cost.data(), table.steering.data(),
+        table.forward.data(), children.x.data(), children.y.data(), children.theta.data(), children.g.data(),
+        children.slot.data()};
+    const std::size_t count = table.dx.size();
+    hybrid_astar_detail::ComputeChildren(in, count, arrays);
+    if (!(table.max_abs_dtheta < kPi)) {
+      // A heading change of half a turn or more (a tight turn on a long primitive): the kernel's
+      // wrap does not cover it, so wrap and bin each child here.
+      for (std::size_t k = 0; k < count; ++k) {
+        children.theta[k] = WrapAngle(node.theta + table.dtheta[k]);
+        const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
+        const std::size_t slot = bins.Slot(b.ix, b.iy, b.it);
+        children.slot[k] = slot == BinIndex::kNoSlot ? -1.0 : static_cast<double>(slot);
+      }
+    }
+  }
+  // The cost g of child k's bin when the bin is in use, otherwise +infinity (see BinRecord).
+  double SlotCost(std::size_t k) const {
+    const double slot = children.slot[k];
+    if (slot >= 0.0) return bins.CostAt(static_cast<std::size_t>(slot));
+    const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
     const BinRecord* r = bins.Find(b.ix, b.iy, b.it);
     return r ? r->g : std::numeric_limits<double>::infinity();
+  }
+  // Child k's bin record, put in use (g = +infinity, node = -1) when it was not.
+  BinRecord* SlotRecord(std::size_t k) {
+    const double slot = children.slot[k];
+    if (slot >= 0.0) return bins.AtSlot(static_cast<std::size_t>(slot));
+    const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
+    bool inserted;
+    return bins.FindOrInsert(b.ix, b.iy, b.it, &inserted);
   }
   // A pose's bin, put in use (g = +infinity, node = -1) when it was not.
   BinRecord* GetBin(double x, double y, double theta) {
@@ -665,31 +737,23 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     ++stats.expansions;
 
     const double c = std::cos(node.theta), sn = std::sin(node.theta);
+    s.ComputeChildren(node, c, sn);
+    Children& ch = s.children;
     for (const Ray& ray : s.rays) {
       // The ray's children first: when none of them could enter or improve its bin (almost
       // always inside a region the search has filled), the ray needs no collision check. This
       // only saves work: the loop below decides exactly as it would after a full trace.
       const std::size_t count = ray.primitives.size();
-      // (0 adds nothing: the sum is the same double.)
-      const double gear_switch = node.direction != 0 && node.direction != ray.direction ? o.gear_switch_penalty : 0.0;
+      const auto first = static_cast<std::size_t>(ray.first_child);
       bool any = false;
-      for (std::size_t j = 0; j < count; ++j) {
-        const Ray::Step& st = ray.steps[j];
-        Child& ch = s.children[j];
-        ch.x = node.x + c * st.dx - sn * st.dy;
-        ch.y = node.y + sn * st.dx + c * st.dy;
-        ch.theta = WrapAngle(node.theta + st.dtheta);
-        ch.g = node.g + st.base_cost + o.steering_change_weight * std::abs(st.steering - node.steering);
-        ch.g += gear_switch;
-        any = any || ch.g < s.BinCost(ch.x, ch.y, ch.theta);
-      }
+      for (std::size_t k = first; k < first + count && !any; ++k) any = ch.g[k] < s.SlotCost(k);
       if (!any) continue;
       const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
       for (std::size_t j = 0; j < count; ++j) {
         if (ray.end_sample[j] >= free_count) break;
-        const Ray::Step& st = ray.steps[j];
-        const double x = s.children[j].x, y = s.children[j].y, theta = s.children[j].theta, g = s.children[j].g;
-        BinRecord* bin = s.GetBin(x, y, theta);
+        const std::size_t k = first + j;
+        const double x = ch.x[k], y = ch.y[k], theta = ch.theta[k], g = ch.g[k];
+        BinRecord* bin = s.SlotRecord(k);
         // Closed or unreachable (g = -inf), or already reached at no higher cost.
         if (!(g < bin->g)) continue;
         const double h = s.Heuristic(x, y, theta);
@@ -708,10 +772,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         n.y = y;
         n.theta = theta;
         n.g = g;
-        n.steering = st.steering;
+        n.steering = s.table.steering[k];
         n.clearance = s.end_clearance[j];
         n.parent = current;
-        n.primitive = st.primitive;
+        n.primitive = ray.primitives[j];
         n.direction = static_cast<std::int8_t>(ray.direction);
         bin->g = g;
         if (is_new) {

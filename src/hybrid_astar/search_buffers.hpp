@@ -93,6 +93,29 @@ class BinIndex {
 
   /// The record of bin (ix, iy, it) when the bin is in use, otherwise nullptr (nothing is
   /// inserted).
+  /// Where a key lives in the dense array, or kNoSlot when it is hashed; read the record with
+  /// CostAt / AtSlot (valid until the next Reset).
+  static constexpr std::size_t kNoSlot = ~std::size_t{0};
+  std::size_t Slot(std::int64_t ix, std::int64_t iy, int it) const {
+    return IsDense(ix, iy) ? DenseIndex(ix, iy, it) : kNoSlot;
+  }
+  /// The dense box: bins [x0, x0 + nx) x [y0, y0 + ny), every heading (nx = ny = 0: all hashed).
+  std::int64_t dense_x0() const { return ix0_; }
+  std::int64_t dense_y0() const { return iy0_; }
+  std::int64_t dense_nx() const { return nx_; }
+  std::int64_t dense_ny() const { return ny_; }
+  /// The g of the dense slot's record when it is in use, otherwise +infinity.
+  double CostAt(std::size_t slot) const {
+    const BinRecord& d = dense_[slot];
+    return d.stamp == dense_stamp_ ? d.g : kNew;
+  }
+  /// The dense slot's record, put in use as FindOrInsert does.
+  BinRecord* AtSlot(std::size_t slot) {
+    BinRecord& d = dense_[slot];
+    if (d.stamp != dense_stamp_) d = BinRecord{kNew, -1, dense_stamp_};
+    return &d;
+  }
+
   const BinRecord* Find(std::int64_t ix, std::int64_t iy, int it) const {
     if (IsDense(ix, iy)) {
       const BinRecord& d = dense_[DenseIndex(ix, iy, it)];

@@ -265,6 +265,19 @@ TEST(HybridAStarScenarios, UTurnReverses) {
   }
 }
 
+TEST(HybridAStarScenarios, PrimitivesTurningHalfATurnOrMoreAreWrapped) {
+  // Long primitives on a tight turn: heading changes of up to 2 s_max kappa_max = 5.5 rad, past
+  // the child kernel's one-turn wrap, so the search wraps and bins those children itself.
+  HybridAStar::Options o;
+  // (Debug builds also assert that every binned heading lies in [-pi, pi].)
+  o.max_arc_length_m = 2.0;
+  const World w(testing::WallGap(testing::SmallRobot()));
+  ASSERT_GE(2.0 * o.max_arc_length_m * w.scenario.vehicle.model.MaxCurvature(), kPi);
+  const Planned p = PlanIn(w, o);
+  ExpectGoodPath(w, p);
+  EXPECT_GT(p.result.statistics.expansions, 0);
+}
+
 TEST(HybridAStarScenarios, ResultsAreDeterministic) {
   for (const std::string& name : testing::TwentyMetreScenarioNames()) {
     const World w(testing::ScenarioByName(name));

@@ -218,11 +218,18 @@ class RTEB_VORONOI_EXPORT DistanceMap {
   /// non-finite input): 0 with OutsideMapPolicy::kWall, the nearest border cell's value with
   /// kFree. +infinity when there is no obstacle (within max_distance_m). 0 when unbuilt.
   double ObstacleDistanceAt(double x_m, double y_m) const {
-    if (dist_ == nullptr) return 0.0;
     const double dx = x_m - origin_x_;
     const double dy = y_m - origin_y_;
-    const double gx = (cos_ * dx + sin_ * dy) * inv_resolution_;
-    const double gy = (cos_ * dy - sin_ * dx) * inv_resolution_;
+    return ObstacleDistanceAtMapFrame(cos_ * dx + sin_ * dy, cos_ * dy - sin_ * dx);
+  }
+
+  /// ObstacleDistanceAt for a point given in the map's own frame: (u_m, v_m) metres from the
+  /// grid's corner (0, 0) along its rows and columns — the world point origin() * (u_m, v_m).
+  /// For callers that check many points of one body and transform the body once.
+  double ObstacleDistanceAtMapFrame(double u_m, double v_m) const {
+    if (dist_ == nullptr) return 0.0;
+    const double gx = u_m * inv_resolution_;
+    const double gy = v_m * inv_resolution_;
     // Index -1 and width()/height() are the padding ring, which holds the outside policy's value.
     const int i = gx >= 0.0 ? (gx < width_d_ ? static_cast<int>(gx) : width_) : -1;
     const int j = gy >= 0.0 ? (gy < height_d_ ? static_cast<int>(gy) : height_) : -1;
