@@ -173,6 +173,12 @@ struct HybridAStar::Impl {
   Pose2 goal;
   bool resumable = false;
   bool start_shot_tried = false;  // a failed shot from the start, tried before the 2-D field
+  // Lower bounds on the shots' lengths (obstacle_heuristic.hpp), built within a search once
+  // kShotsBeforeBound shots have failed; forgotten by every Plan and Resume (the map may change).
+  hybrid_astar_detail::ShotBound shot_bound;
+  bool shot_bound_built = false;
+  double shot_bound_cell_m = 0.5;
+  static constexpr int kShotsBeforeBound = 16;
   HybridAStarStatistics totals;  // of the search so far, over Plan and every Resume
   double bin_m = 0.5;
   // Bins a metre and a radian: BinOf multiplies (a division per coordinate and child was a few
@@ -267,14 +273,15 @@ struct HybridAStar::Impl {
     children.Resize(table.dx.size());
   }
 
-  // Number of consecutive collision-free samples of `ray` from the node's pose, using the
-  // clearance to skip samples that cannot collide.
+  // Number of consecutive collision-free samples of `ray` from the node's pose among its first
+  // `limit` samples (the prefix that the children still needed end on), using the clearance to
+  // skip samples that cannot collide.
   // `certified_m` is a free distance already known for the start pose: samples whose body
   // points move less than that need no check. end_clearance[j] receives a certified free
   // distance (>= 0) at the end of the ray's j-th primitive, for the primitives that end on a
-  // free sample (only those ends are ever read).
-  int TraceRay(const Ray& ray, double x, double y, double c, double s, double certified_m) {
-    const int n = static_cast<int>(ray.samples.size());
+  // free sample within the limit (only those ends are ever read).
+  int TraceRay(const Ray& ray, double x, double y, double c, double s, double certified_m, int limit) {
+    const int n = std::min(limit, static_cast<int>(ray.samples.size()));
     const int ends = static_cast<int>(ray.end_sample.size());
     int i = 0, e = 0;
     double base_s = 0.0, base_d = certified_m;
@@ -449,9 +456,14 @@ struct HybridAStar::Impl {
   }
 
   // True when the shortest Reeds–Shepp path from `from` to the goal is collision-free (checked
-  // along its arcs at `step`, reverse segments only when allowed); it is then `*path`.
+  // along its arcs at `step`, reverse segments only when allowed); it is then `*path`. A path no
+  // longer than the shot bound's lower bound cannot pass the check and is not traced.
   bool ShotIsFree(const Pose2& from, double step, ReedsSheppPath* path) {
     *path = rs.Shortest(from, goal);
+    if (shot_bound_built && path->valid() && path->length_m <= shot_bound.Lower(from.x(), from.y())) {
+      ++totals.analytic_shots_bounded;
+      return false;
+    }
     bool free = path->valid();
     Pose2 q = from;
     for (int i = 0; free && i < path->num_segments; ++i) {
@@ -606,6 +618,8 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   s.inv_bin = 1.0 / s.bin_m;
   s.inv_heading_bin = o.heading_bins / kTwoPi;
   s.start_shot_tried = false;
+  s.shot_bound_built = false;
+  s.shot_bound_cell_m = SnapToResolution(std::min(0.5, s.bin_m), bounds.resolution_m);
   if (o.heuristic != HybridAStarHeuristic::kPaper && o.analytic_shot_interval > 0) {
     // The 2-D field costs milliseconds; a free shot from the start makes it unnecessary.
     ReedsSheppPath shot;
@@ -674,6 +688,7 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
     return result;
   }
   s.checker = &checker;
+  s.shot_bound_built = false;
   HybridAStarResult result;
   s.Search(t0, cancel, &result);
   return result;
@@ -732,6 +747,12 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
           found_by_shot = true;
           break;
         }
+        if (o.bound_analytic_shots && !s.shot_bound_built && stats.analytic_shots >= kShotsBeforeBound) {
+          // A search that long is likely to fail many more shots: bound them (a few per cent of
+          // the search so far, and never part of a short one).
+          s.shot_bound.Build(*s.checker, s.checker->Bounds(), s.shot_bound_cell_m, step, s.goal);
+          s.shot_bound_built = true;
+        }
       }
     }
     ++stats.expansions;
@@ -741,15 +762,19 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     Children& ch = s.children;
     for (const Ray& ray : s.rays) {
       // The ray's children first: when none of them could enter or improve its bin (almost
-      // always inside a region the search has filled), the ray needs no collision check. This
-      // only saves work: the loop below decides exactly as it would after a full trace.
+      // always inside a region the search has filled), the ray needs no collision check, and
+      // it needs one only up to the end of the longest child that could. This only saves work:
+      // the loop below decides exactly as it would after a full trace (a child that cannot
+      // improve its bin now cannot after its siblings, which only lower bins' costs).
       const std::size_t count = ray.primitives.size();
       const auto first = static_cast<std::size_t>(ray.first_child);
-      bool any = false;
-      for (std::size_t k = first; k < first + count && !any; ++k) any = ch.g[k] < s.SlotCost(k);
-      if (!any) continue;
-      const int free_count = s.TraceRay(ray, node.x, node.y, c, sn, node.clearance);
-      for (std::size_t j = 0; j < count; ++j) {
+      std::size_t needed = 0;  // children 0 .. needed - 1 (ascending length) are looked at
+      for (std::size_t j = count; j > 0 && needed == 0; --j)
+        if (ch.g[first + j - 1] < s.SlotCost(first + j - 1)) needed = j;
+      if (needed == 0) continue;
+      const int free_count =
+          s.TraceRay(ray, node.x, node.y, c, sn, node.clearance, ray.end_sample[needed - 1] + 1);
+      for (std::size_t j = 0; j < needed; ++j) {
         if (ray.end_sample[j] >= free_count) break;
         const std::size_t k = first + j;
         const double x = ch.x[k], y = ch.y[k], theta = ch.theta[k], g = ch.g[k];

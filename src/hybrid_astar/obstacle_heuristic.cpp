@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace rteb {
 namespace hybrid_astar_detail {
@@ -76,6 +77,63 @@ double ObstacleHeuristic::Distance(double x_m, double y_m) const {
   const int c = CellOf(x_m, y_m);
   if (c < 0) return std::numeric_limits<double>::infinity();
   return static_cast<double>(dist_[static_cast<std::size_t>(c)]) * cell_m_;
+}
+
+void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m, double step_m,
+                      const Pose2& goal) {
+  bounds_ = bounds;
+  cos_ = std::cos(bounds.origin.theta());
+  sin_ = std::sin(bounds.origin.theta());
+  cell_m_ = cell_m;
+  per_hop_m_ = std::max(0.0, 0.9 * cell_m - step_m);
+  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width_m / cell_m - 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height_m / cell_m - 1e-9)));
+  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  hops_.assign(n, -1);
+  queue_.clear();
+  // The goal's own cell first (its pose is free, so its cell is not blocked), then the rest
+  // breadth-first; a cell's blocking test runs when the search first reaches it.
+  const double dx = goal.x() - bounds.origin.x(), dy = goal.y() - bounds.origin.y();
+  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
+  const int gi = static_cast<int>(std::floor(lx / cell_m)), gj = static_cast<int>(std::floor(ly / cell_m));
+  if (gi < 0 || gj < 0 || gi >= nx_ || gj >= ny_) return;
+  std::vector<unsigned char>& tested = tested_;
+  tested.assign(n, 0);
+  const double half_diagonal = cell_m * std::sqrt(0.5);
+  auto open = [&](int i, int j) {
+    const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+    if (tested[c]) return false;
+    tested[c] = 1;
+    const Eigen::Vector2d centre = bounds.origin.Transform({(i + 0.5) * cell_m, (j + 0.5) * cell_m});
+    return !checker.RegionBlocked(centre.x(), centre.y(), half_diagonal);
+  };
+  const int g = gj * nx_ + gi;
+  tested[static_cast<std::size_t>(g)] = 1;
+  hops_[static_cast<std::size_t>(g)] = 0;
+  queue_.push_back(g);
+  for (std::size_t head = 0; head < queue_.size(); ++head) {
+    const int c = queue_[head];
+    const int ci = c % nx_, cj = c / nx_, next = hops_[static_cast<std::size_t>(c)] + 1;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ni = ci + di, nj = cj + dj;
+        if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_ || !open(ni, nj)) continue;
+        const int nc = nj * nx_ + ni;
+        hops_[static_cast<std::size_t>(nc)] = next;
+        queue_.push_back(nc);
+      }
+    }
+  }
+}
+
+double ShotBound::Lower(double x_m, double y_m) const {
+  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
+  const double fi = std::floor(lx / cell_m_), fj = std::floor(ly / cell_m_);
+  if (!(fi >= 0.0 && fj >= 0.0 && fi < nx_ && fj < ny_)) return -1.0;  // outside the grid: nothing known
+  const int hops = hops_[static_cast<std::size_t>(fj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(fi)];
+  if (hops < 0) return std::numeric_limits<double>::infinity();
+  return (hops - 2) * per_hop_m_;
 }
 
 }  // namespace hybrid_astar_detail

@@ -38,5 +38,35 @@ class ObstacleHeuristic {
   std::vector<std::pair<float, int>> heap_;
 };
 
+/// A lower bound on the length of every analytic shot that the search's collision check can
+/// accept from a position, so that a shot which cannot pass is skipped before its trace.
+///
+/// Breadth-first hop counts D from the goal's cell over a square grid covering the map bounds
+/// (8-connected, every hop counts 1); a cell is blocked only when the checker says no reference
+/// point in it can be free at any heading. Why the bound holds: an accepted shot's samples are
+/// free poses (checked, or certified by the clearance skips), no more than `step` apart along the
+/// path, from the node to (within rounding) the goal. Picking from them points at most H = 0.9
+/// cell apart along the path — each pick but the last covers more than H - step — gives a walk
+/// through unblocked, 8-adjacent cells, so D <= picks and a shot of length L has
+/// L > (D - 1) (H - step); Lower returns (D - 2) (H - step), one hop to spare for rounding.
+class ShotBound {
+ public:
+  /// Computes the hop counts; buffers are reused between calls.
+  void Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m, double step_m,
+             const Pose2& goal);
+  /// Every shot from (x_m, y_m) that the check accepts is longer than this, metres (+infinity
+  /// where no free path reaches the goal's cell, a negative number where nothing is known).
+  double Lower(double x_m, double y_m) const;
+
+ private:
+  MapBounds bounds_;
+  double cos_ = 1.0, sin_ = 0.0;
+  double cell_m_ = 1.0, per_hop_m_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> hops_;  // -1: not reached
+  std::vector<int> queue_;
+  std::vector<unsigned char> tested_;
+};
+
 }  // namespace hybrid_astar_detail
 }  // namespace rteb

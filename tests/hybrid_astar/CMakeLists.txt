@@ -1,6 +1,6 @@
 rteb_add_test(NAME rteb_hybrid_astar_tests
   SOURCES reeds_shepp_test.cpp motion_primitives_test.cpp collision_checker_test.cpp hybrid_astar_test.cpp bin_index_test.cpp open_list_test.cpp
-    search_kernels_test.cpp
+    search_kernels_test.cpp shot_bound_test.cpp
   DEPS rteb::hybrid_astar)
 # The shared scenario worlds live in tests/support/.
 target_include_directories(rteb_hybrid_astar_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

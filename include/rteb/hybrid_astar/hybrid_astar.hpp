@@ -66,6 +66,9 @@ struct HybridAStarStatistics {
   int nodes_generated = 0;
   /// Analytic Reeds–Shepp shots tried.
   int analytic_shots = 0;
+  /// Of those, the shots known to collide without a collision check: no longer than a lower
+  /// bound on any collision-free path to the goal (Options::bound_analytic_shots).
+  int analytic_shots_bounded = 0;
   /// Calls of the collision checker.
   long long collision_checks = 0;
   /// Wall-clock time of this Plan (including the heuristic's precomputation) or Resume call,
@@ -181,6 +184,11 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
     /// Try a collision-checked analytic Reeds–Shepp shot to the exact goal on the start node and
     /// on every N-th expansion (>= 0; 0 disables the shots).
     int analytic_shot_interval = 5;
+    /// Once a search has tried 16 shots, skip the collision check of every later shot that is
+    /// no longer than a lower bound on any collision-free path from its node to the goal (a
+    /// breadth-first search through the free space): such a shot cannot pass, so the search is
+    /// the same either way, only faster where shots keep failing behind an obstacle.
+    bool bound_analytic_shots = true;
 
     // ---- Budget ----
     /// Largest number of expansions (> 0).
