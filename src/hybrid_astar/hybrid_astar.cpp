@@ -294,8 +294,16 @@ struct HybridAStar::Impl {
     auto skip = [&](int j, double reach) {  // the first sample from j that lies beyond `reach`
       // The usual case first (written so that a NaN reach would move on by one sample only).
       if (j >= n || !(ray.sample_s[static_cast<std::size_t>(j)] <= reach)) return j;
-      return static_cast<int>(std::upper_bound(ray.sample_s.begin() + j, ray.sample_s.end(), reach) -
-                              ray.sample_s.begin());
+      // std::upper_bound over samples j + 1 ..., as a bisection whose steps are selects, not
+      // branches (where it stops is unpredictable): `base` is always a sample <= reach.
+      const double* base = ray.sample_s.data() + j;
+      std::size_t len = ray.sample_s.size() - static_cast<std::size_t>(j);
+      while (len > 1) {
+        const std::size_t half = len / 2;
+        base = base[half] <= reach ? base + half : base;
+        len -= half;
+      }
+      return static_cast<int>(base - ray.sample_s.data()) + 1;
     };
     {
       const int j = skip(0, certified_m / ray.sweep);
@@ -760,6 +768,13 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     const double c = std::cos(node.theta), sn = std::sin(node.theta);
     s.ComputeChildren(node, c, sn);
     Children& ch = s.children;
+    // The node's clearance as its parent's trace certified it has shrunk with the distance from
+    // that trace's last check; before the first ray is traced the node's own pose is checked
+    // once, and the larger of the two lets every ray skip further (children of the flood are
+    // mostly in the open: wall50 makes 8 % fewer checks). The rays' decisions stand on the same
+    // guarantee either way (a skipped sample is free for the exact body).
+    double clearance = node.clearance;
+    bool clearance_fresh = false;
     for (const Ray& ray : s.rays) {
       // The ray's children first: when none of them could enter or improve its bin (almost
       // always inside a region the search has filled), the ray needs no collision check, and
@@ -772,8 +787,14 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       for (std::size_t j = count; j > 0 && needed == 0; --j)
         if (ch.g[first + j - 1] < s.SlotCost(first + j - 1)) needed = j;
       if (needed == 0) continue;
+      if (!clearance_fresh) {
+        clearance_fresh = true;
+        const double d = s.checker->FreeDistance(node.x, node.y, c, sn);
+        ++s.checks;
+        if (d > clearance) clearance = d;
+      }
       const int free_count =
-          s.TraceRay(ray, node.x, node.y, c, sn, node.clearance, ray.end_sample[needed - 1] + 1);
+          s.TraceRay(ray, node.x, node.y, c, sn, clearance, ray.end_sample[needed - 1] + 1);
       for (std::size_t j = 0; j < needed; ++j) {
         if (ray.end_sample[j] >= free_count) break;
         const std::size_t k = first + j;

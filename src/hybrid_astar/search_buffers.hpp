@@ -9,6 +9,12 @@
 #include <limits>
 #include <vector>
 
+#if defined(__GNUC__) || defined(__clang__)
+#define RTEB_HYBRID_ASTAR_LIKELY(x) __builtin_expect(!!(x), 1)
+#else
+#define RTEB_HYBRID_ASTAR_LIKELY(x) (x)
+#endif
+
 namespace rteb {
 namespace hybrid_astar_detail {
 
@@ -277,7 +283,8 @@ class OpenList {
   static constexpr std::size_t kArity = 4;
 
   bool Before(const Entry& a, const Entry& b) const {
-    if (a.f != b.f) return a.f < b.f;
+    // Ties are rare: the common case is one comparison whose result the callers select with.
+    if (RTEB_HYBRID_ASTAR_LIKELY(a.f != b.f)) return a.f < b.f;
     const double ga = g_[static_cast<std::size_t>(a.node)], gb = g_[static_cast<std::size_t>(b.node)];
     return ga > gb || (ga == gb && a.node < b.node);
   }
@@ -302,8 +309,7 @@ class OpenList {
       if (first >= n) break;
       const std::size_t end = std::min(first + kArity, n);
       std::size_t best = first;
-      for (std::size_t k = first + 1; k < end; ++k)
-        if (Before(heap_[k], heap_[best])) best = k;
+      for (std::size_t k = first + 1; k < end; ++k) best = Before(heap_[k], heap_[best]) ? k : best;
       if (!Before(heap_[best], e)) break;
       Place(i, heap_[best]);
       i = best;
