@@ -2,7 +2,8 @@
 // per iteration against a prebuilt distance map (building the map is the distance-map
 // component's cost, measured there). Counters: expansions, path length, direction changes and
 // whether the plan succeeded (1) — a failed plan is reported, never hidden.
-// BM_ReedsSheppShortest times the analytic shot's path alone over fixed random pose pairs.
+// BM_ReedsSheppShortest times the analytic shot's path alone over fixed random pose pairs;
+// BM_HybridAStarCarBins the 50 m worlds with 1 m bins.
 #include <memory>
 #include <random>
 #include <string>
@@ -19,7 +20,8 @@
 namespace rteb {
 namespace {
 
-void RunScenario(benchmark::State& state, const std::string& name, HybridAStarHeuristic heuristic) {
+void RunScenario(benchmark::State& state, const std::string& name, HybridAStarHeuristic heuristic,
+                 double xy_bin_m = HybridAStar::Options().xy_bin_m) {
   const testing::Scenario s = testing::ScenarioByName(name);
   DistanceMap map;
   if (!map.Build(s.grid).ok()) {
@@ -29,6 +31,7 @@ void RunScenario(benchmark::State& state, const std::string& name, HybridAStarHe
   const CircleFootprintChecker checker(map, s.vehicle.footprint, CircleFootprintChecker::Options());
   HybridAStar::Options options;
   options.heuristic = heuristic;
+  options.xy_bin_m = xy_bin_m;
   options.max_planning_time_s = 10.0;
   HybridAStar planner(s.vehicle.model, options);
   HybridAStarResult result;
@@ -85,6 +88,16 @@ int RegisterAll() {
     benchmark::RegisterBenchmark((std::string("BM_HybridAStarObstacleAware/") + name).c_str(),
                                  [name](benchmark::State& st) {
                                    RunScenario(st, name, HybridAStarHeuristic::kObstacleAware);
+                                 })
+        ->Unit(benchmark::kMillisecond);
+  }
+  // The 50 m worlds with the bin size docs/hybrid_astar.md recommends for their 4 m x 2 m car
+  // (1 m), the paper's heuristic and otherwise default options: a side figure; the targets are
+  // measured with the defaults above.
+  for (const char* name : {"open50", "wall50"}) {
+    benchmark::RegisterBenchmark((std::string("BM_HybridAStarCarBins/") + name).c_str(),
+                                 [name](benchmark::State& st) {
+                                   RunScenario(st, name, HybridAStarHeuristic::kPaper, 1.0);
                                  })
         ->Unit(benchmark::kMillisecond);
   }

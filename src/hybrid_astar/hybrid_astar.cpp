@@ -465,10 +465,19 @@ struct HybridAStar::Impl {
 
   // True when the shortest Reeds–Shepp path from `from` to the goal is collision-free (checked
   // along its arcs at `step`, reverse segments only when allowed); it is then `*path`. A path no
-  // longer than the shot bound's lower bound cannot pass the check and is not traced.
-  bool ShotIsFree(const Pose2& from, double step, ReedsSheppPath* path) {
+  // longer than the shot bound's lower bound cannot pass the check and is not traced — nor
+  // computed when *distance_bound, an upper bound on its length (the Reeds–Shepp distance obeys
+  // the triangle inequality, and a primitive is a path the car can drive), already shows it short.
+  // *distance_bound becomes the shot's length when it is computed.
+  bool ShotIsFree(const Pose2& from, double step, ReedsSheppPath* path, double* distance_bound) {
+    const double lower = shot_bound_built ? shot_bound.Lower(from.x(), from.y()) : -1.0;
+    if (*distance_bound <= lower) {
+      ++totals.analytic_shots_bounded;
+      return false;
+    }
     *path = rs.Shortest(from, goal);
-    if (shot_bound_built && path->valid() && path->length_m <= shot_bound.Lower(from.x(), from.y())) {
+    if (path->valid()) *distance_bound = std::min(*distance_bound, path->length_m);
+    if (path->valid() && path->length_m <= lower) {
       ++totals.analytic_shots_bounded;
       return false;
     }
@@ -635,7 +644,8 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     s.totals = HybridAStarStatistics();
     s.totals.analytic_shots = 1;
     s.totals.nodes_generated = 1;
-    if (s.ShotIsFree(start, step, &shot)) {
+    double unused_bound = std::numeric_limits<double>::infinity();
+    if (s.ShotIsFree(start, step, &shot, &unused_bound)) {
       s.nodes.clear();
       Node n;
       n.x = start.x();
@@ -739,7 +749,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       result.message = "the search space is exhausted: no path at this discretisation";
       break;
     }
-    const Node node = s.nodes[static_cast<std::size_t>(current)];
+    Node node = s.nodes[static_cast<std::size_t>(current)];
     s.GetBin(node.x, node.y, node.theta)->g = -std::numeric_limits<double>::infinity();  // closed
     if (s.InGoalTolerance(node)) {
       found = current;
@@ -750,7 +760,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       const bool tried = stats.expansions == 0 && s.start_shot_tried;
       if (!tried) {
         ++stats.analytic_shots;
-        if (s.ShotIsFree(Pose2(node.x, node.y, node.theta), step, &shot)) {
+        if (s.ShotIsFree(Pose2(node.x, node.y, node.theta), step, &shot, &node.goal_distance_bound)) {
           found = current;
           found_by_shot = true;
           break;
@@ -822,6 +832,8 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         n.clearance = s.end_clearance[j];
         n.parent = current;
         n.primitive = ray.primitives[j];
+        n.goal_distance_bound =
+            node.goal_distance_bound + std::abs(s.primitives[static_cast<std::size_t>(n.primitive)].arc_length_m);
         n.direction = static_cast<std::int8_t>(ray.direction);
         bin->g = g;
         if (is_new) {

@@ -24,6 +24,10 @@ struct Node {
   double g = 0.0;  // cost from the start (its f = g + h lives in the open list)
   double steering = 0.0;
   double clearance = 0.0;  // certified free distance of the body at this pose (>= 0), metres
+  // An upper bound on the Reeds–Shepp distance from this pose to the goal, metres: the length of
+  // the last shot computed on the way here plus the primitives driven since (+infinity before
+  // any). Lets a shot that the shot bound rules out be skipped without computing it.
+  double goal_distance_bound = std::numeric_limits<double>::infinity();
   int parent = -1;        // node index, -1 for the start
   int primitive = -1;     // index into the primitive table, -1 for the start
   std::int8_t direction = 0;  // +1 forward, -1 backward, 0 start
