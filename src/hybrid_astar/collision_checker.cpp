@@ -59,6 +59,10 @@ void CircleFootprintChecker::Init(const Footprint& footprint, const Options& opt
   bounds_sin_ = std::sin(bounds_.origin.theta());
   const int n = options.num_circles > 0 ? options.num_circles : footprint.CirclesForExcess(options.max_circle_excess_m);
   circles_ = footprint.CoveringCircles(n);
+  for (const Circle& c : circles_) {
+    if (c.center_m.y() != 0.0)  // FreeDistance's map path relies on it
+      throw std::logic_error("CircleFootprintChecker: a covering circle off the body's centre line");
+  }
   bounding_.center_m = {(footprint.front_m - footprint.rear_m) / 2.0, 0.0};
   bounding_.radius_m = std::hypot(footprint.length() / 2.0, footprint.width_m / 2.0);
   // The largest disc about the reference point that lies inside the body at every heading.
@@ -99,8 +103,8 @@ double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_t
     }
     double free = 1e300;
     for (const Circle& circle : circles_) {
-      const double cu = u + c * circle.center_m.x() - s * circle.center_m.y();
-      const double cv = v + s * circle.center_m.x() + c * circle.center_m.y();
+      // (The covering circles lie on the body's centre line, y = 0: see Init.)
+      const double cu = u + c * circle.center_m.x(), cv = v + s * circle.center_m.x();
       const double margin = inside(cu, cv) - circle.radius_m;
       if (margin < 0.0) return margin;
       const double d = std::min(map_->ObstacleDistanceAtMapFrame(cu, cv) - slack - circle.radius_m, margin);
