@@ -408,8 +408,15 @@ struct HybridAStar::Impl {
       }
     }
   }
+  // Debug builds: child k's slot is the one BinOf and BinIndex::Slot give.
+  bool SlotIsBinOf(std::size_t k) const {
+    const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
+    const std::size_t slot = bins.Slot(b.ix, b.iy, b.it);
+    return slot == BinIndex::kNoSlot ? children.slot[k] < 0.0 : children.slot[k] == static_cast<double>(slot);
+  }
   // The cost g of child k's bin when the bin is in use, otherwise +infinity (see BinRecord).
   double SlotCost(std::size_t k) const {
+    assert(SlotIsBinOf(k) && "the child kernel's bin differs from BinOf's");
     const double slot = children.slot[k];
     if (slot >= 0.0) return bins.CostAt(static_cast<std::size_t>(slot));
     const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
@@ -468,6 +475,7 @@ struct HybridAStar::Impl {
   // longer than the shot bound's lower bound cannot pass the check and is not traced — nor
   // computed when *distance_bound, an upper bound on its length (the Reeds–Shepp distance obeys
   // the triangle inequality, and a primitive is a path the car can drive), already shows it short.
+  // (The computed lengths obey it up to rounding, ~1e-14 m, far below the bound's spare hop.)
   // *distance_bound becomes the shot's length when it is computed.
   bool ShotIsFree(const Pose2& from, double step, ReedsSheppPath* path, double* distance_bound) {
     const double lower = shot_bound_built ? shot_bound.Lower(from.x(), from.y()) : -1.0;

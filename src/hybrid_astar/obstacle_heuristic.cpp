@@ -84,10 +84,21 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
   bounds_ = bounds;
   cos_ = std::cos(bounds.origin.theta());
   sin_ = std::sin(bounds.origin.theta());
+  known_ = false;  // until the search below has run: Lower knows nothing
+  // Cells covering the closed rectangle [0, width] x [0, height] (a position on the far border
+  // lies in the last cell), at most kMaxCells of them: huge maps get coarser cells (any cell
+  // with 0.9 cell > step gives a valid bound, only a weaker one).
+  constexpr double kMaxCells = 4194304.0;
+  if (!(std::isfinite(bounds.width_m) && std::isfinite(bounds.height_m) && cell_m > 0.0)) return;
+  auto cells = [&bounds](double c) {
+    return (std::floor(bounds.width_m / c) + 1.0) * (std::floor(bounds.height_m / c) + 1.0);
+  };
+  while (cells(cell_m) > kMaxCells) cell_m *= 2.0;
   cell_m_ = cell_m;
-  per_hop_m_ = std::max(0.0, 0.9 * cell_m - step_m);
-  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width_m / cell_m - 1e-9)));
-  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height_m / cell_m - 1e-9)));
+  per_hop_m_ = 0.9 * cell_m - step_m;
+  if (!(per_hop_m_ > 0.0)) return;
+  nx_ = static_cast<int>(std::floor(bounds.width_m / cell_m)) + 1;
+  ny_ = static_cast<int>(std::floor(bounds.height_m / cell_m)) + 1;
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   hops_.assign(n, -1);
   queue_.clear();
@@ -95,8 +106,10 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
   // breadth-first; a cell's blocking test runs when the search first reaches it.
   const double dx = goal.x() - bounds.origin.x(), dy = goal.y() - bounds.origin.y();
   const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
-  const int gi = static_cast<int>(std::floor(lx / cell_m)), gj = static_cast<int>(std::floor(ly / cell_m));
-  if (gi < 0 || gj < 0 || gi >= nx_ || gj >= ny_) return;
+  const double fgi = std::floor(lx / cell_m), fgj = std::floor(ly / cell_m);
+  if (!(fgi >= 0.0 && fgj >= 0.0 && fgi < nx_ && fgj < ny_)) return;  // the goal off the grid: nothing known
+  const int gi = static_cast<int>(fgi), gj = static_cast<int>(fgj);
+  known_ = true;
   std::vector<unsigned char>& tested = tested_;
   tested.assign(n, 0);
   const double half_diagonal = cell_m * std::sqrt(0.5);
@@ -127,6 +140,7 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
 }
 
 double ShotBound::Lower(double x_m, double y_m) const {
+  if (!known_) return -1.0;
   const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
   const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
   const double fi = std::floor(lx / cell_m_), fj = std::floor(ly / cell_m_);

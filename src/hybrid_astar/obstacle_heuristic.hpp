@@ -51,7 +51,8 @@ class ObstacleHeuristic {
 /// L > (D - 1) (H - step); Lower returns (D - 2) (H - step), one hop to spare for rounding.
 class ShotBound {
  public:
-  /// Computes the hop counts; buffers are reused between calls.
+  /// Computes the hop counts over cells of `cell_m` (coarser on maps of more than 4 M such
+  /// cells); buffers are reused between calls.
   void Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m, double step_m,
              const Pose2& goal);
   /// Every shot from (x_m, y_m) that the check accepts is longer than this, metres (+infinity
@@ -66,6 +67,7 @@ class ShotBound {
   std::vector<int> hops_;  // -1: not reached
   std::vector<int> queue_;
   std::vector<unsigned char> tested_;
+  bool known_ = false;  // false: Lower knows nothing (not built, or the goal off the grid)
 };
 
 }  // namespace hybrid_astar_detail

@@ -101,8 +101,6 @@ class BinIndex {
     return hashed_.FindOrInsert(Key(ix, iy, it), inserted);
   }
 
-  /// The record of bin (ix, iy, it) when the bin is in use, otherwise nullptr (nothing is
-  /// inserted).
   /// Where a key lives in the dense array, or kNoSlot when it is hashed; read the record with
   /// CostAt / AtSlot (valid until the next Reset).
   static constexpr std::size_t kNoSlot = ~std::size_t{0};
@@ -126,6 +124,8 @@ class BinIndex {
     return &d;
   }
 
+  /// The record of bin (ix, iy, it) when the bin is in use, otherwise nullptr (nothing is
+  /// inserted).
   const BinRecord* Find(std::int64_t ix, std::int64_t iy, int it) const {
     if (IsDense(ix, iy)) {
       const BinRecord& d = dense_[DenseIndex(ix, iy, it)];

@@ -4,6 +4,12 @@
 
 #include "rteb/core/angle.hpp"
 
+// The floor below relies on (v + K) - K being computed as written, which -ffast-math's
+// reassociation would fold to v (and the slots would then be fractions, out of the index).
+#if defined(__FAST_MATH__)
+#error "search_kernels.cpp must not be compiled with -ffast-math (CMakeLists.txt adds -fno-fast-math)"
+#endif
+
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define RTEB_HYBRID_ASTAR_X86_DISPATCH 1
 #else

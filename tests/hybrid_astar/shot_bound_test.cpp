@@ -13,6 +13,7 @@
 
 #include "obstacle_heuristic.hpp"
 #include "rteb/core/collision.hpp"
+#include "rteb/core/field2d.hpp"
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
 #include "rteb/hybrid_astar/reeds_shepp.hpp"
 #include "rteb/voronoi/distance_map.hpp"
@@ -97,8 +98,65 @@ TEST(ShotBound, UnreachableCellsBoundEveryShotAndOutsideTheMapNothingIsKnown) {
   EXPECT_LT(bound.Lower(s.goal.x(), s.goal.y()), 0.0);  // at the goal: nothing to rule out
 }
 
+TEST(ShotBound, AGoalOnTheFarBorderIsOnTheGrid) {
+  // The map bounds include their borders; so must the grid (a goal there once left every cell
+  // "unreachable", which ruled out every shot). A body that lies ahead of its reference point
+  // (rear_m < 0) can have that point on the border.
+  Scenario s = FarOpening();
+  s.vehicle.footprint = Footprint{1.0, -0.2, 0.6};
+  const World w(s);
+  const MapBounds b = w.checker->Bounds();
+  ShotBound bound;
+  bound.Build(*w.checker, b, 0.5, 0.05, Pose2(b.width_m, 6.0, kPi));
+  const double lower = bound.Lower(21.0, 6.0);
+  EXPECT_GE(lower, 0.0);
+  EXPECT_LT(lower, 4.0);  // 4 m from the goal
+  bound.Build(*w.checker, b, 0.5, 0.05, Pose2(b.width_m + 1.0, 6.0, kPi));  // off the map: nothing known
+  EXPECT_LT(bound.Lower(21.0, 6.0), 0.0);
+}
+
+// The same clearance everywhere.
+class UniformClearance final : public Field2D {
+ public:
+  explicit UniformClearance(double d) : d_(d) {}
+  double Evaluate(double, double, Eigen::Vector2d* gradient) const override {
+    if (gradient) gradient->setZero();
+    return d_;
+  }
+
+ private:
+  double d_;
+};
+
+TEST(ShotBound, HugeMapsGetCoarserCells) {
+  // 200 km x 200 km at 0.5 m would be 1.6e11 cells; the bound caps them at 4 M (about 100 m
+  // here), and stays a valid bound, below the straight line through the open space, if weaker.
+  MapBounds b;
+  b.width_m = b.height_m = 2e5;
+  b.resolution_m = 0.1;
+  const UniformClearance field(100.0);
+  const CircleFootprintChecker checker(field, b, 0.0, testing::LargeCar().footprint, CircleFootprintChecker::Options());
+  ShotBound bound;
+  bound.Build(checker, b, 0.5, 0.05, Pose2(1000.0, 1000.0, 0.0));
+  const double straight = std::hypot(4000.0, 4000.0), lower = bound.Lower(5000.0, 5000.0);
+  EXPECT_LT(lower, straight);
+  EXPECT_GT(lower, 0.5 * straight);
+  EXPECT_LT(bound.Lower(1000.0, 1000.0), 0.0);
+}
+
 TEST(ShotBound, SearchesAreTheSameWithAndWithoutIt) {
-  for (const Scenario& s : {FarOpening(), testing::NarrowGap()}) {
+  // (Also on a map whose origin is shifted and rotated.)
+  Scenario moved = FarOpening();
+  moved.name = "far_opening";
+  {
+    const Pose2 to(-37.5, 12.25, 0.6);
+    moved.grid = OccupancyGrid(moved.grid.width(), moved.grid.height(), moved.grid.resolution(), to);
+    for (int y = 0; y < moved.grid.height(); ++y)
+      for (int x = 0; x < moved.grid.width(); ++x) moved.grid.Set(x, y, FarOpening().grid.At(x, y));
+    moved.start = to * moved.start;
+    moved.goal = to * moved.goal;
+  }
+  for (const Scenario& s : {FarOpening(), moved, testing::NarrowGap()}) {
     const World w(s);
     HybridAStar::Options with, without;
     with.max_planning_time_s = without.max_planning_time_s = 120.0;
