@@ -97,7 +97,8 @@ double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_t
       const double cu = u + c * bounding_.center_m.x(), cv = v + s * bounding_.center_m.x();
       const double margin = inside(cu, cv);
       if (margin >= bounding_.radius_m) {
-        const double free = std::min(map_->ObstacleDistanceAtMapFrame(cu, cv) - slack, margin) - bounding_.radius_m;
+        // (Inside the map, as the circle's margin shows: the look-up needs no clamping.)
+        const double free = std::min(map_->ObstacleDistanceOnMapFrame(cu, cv) - slack, margin) - bounding_.radius_m;
         if (free >= 0.0) return free;
       }
     }
@@ -106,8 +107,8 @@ double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_t
       // (The covering circles lie on the body's centre line, y = 0: see Init.)
       const double cu = u + c * circle.center_m.x(), cv = v + s * circle.center_m.x();
       const double margin = inside(cu, cv) - circle.radius_m;
-      if (margin < 0.0) return margin;
-      const double d = std::min(map_->ObstacleDistanceAtMapFrame(cu, cv) - slack - circle.radius_m, margin);
+      if (!(margin >= 0.0)) return margin;  // off the map (or a NaN pose: NaN, "may collide")
+      const double d = std::min(map_->ObstacleDistanceOnMapFrame(cu, cv) - slack - circle.radius_m, margin);
       if (d < 0.0) return d;
       free = std::min(free, d);
     }

@@ -1,6 +1,7 @@
 #include "rteb/hybrid_astar/collision_checker.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,13 @@ TEST(CircleFootprintChecker, OpenSpaceIsFreeAndTheBorderIsNot) {
   EXPECT_NEAR(checker.Bounds().width_m, 10.0, 1e-12);
   EXPECT_NEAR(checker.Bounds().resolution_m, 0.1, 1e-12);
   EXPECT_FALSE(checker.IsFree(Pose2(std::nan(""), 5, 0)));
+  // Straight to FreeDistance (IsFree rejects them first): "may collide", never a look-up off
+  // the grid.
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(checker.FreeDistance(nan, 5.0, 1.0, 0.0) >= 0.0);
+  EXPECT_FALSE(checker.FreeDistance(5.0, 5.0, nan, nan) >= 0.0);
+  EXPECT_FALSE(checker.FreeDistance(inf, 5.0, 1.0, 0.0) >= 0.0);
+  EXPECT_FALSE(checker.FreeDistance(5.0, -inf, 0.0, 1.0) >= 0.0);
 }
 
 TEST(CircleFootprintChecker, AnalyticDiscIsConservative) {

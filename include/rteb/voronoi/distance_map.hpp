@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <cassert>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -235,6 +236,20 @@ class RTEB_VORONOI_EXPORT DistanceMap {
     const int j = gy >= 0.0 ? (gy < height_d_ ? static_cast<int>(gy) : height_) : -1;
     return dist_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(stride_) +
                  static_cast<std::size_t>(i + 1)];
+  }
+
+  /// ObstacleDistanceAtMapFrame for a point on the map, borders included (0 <= u_m <= width *
+  /// resolution, 0 <= v_m <= height * resolution): the same value without the clamping, which
+  /// such a point never needs (a point on the far border reads the padding ring, as there).
+  /// Undefined for other points; Debug builds assert the range.
+  double ObstacleDistanceOnMapFrame(double u_m, double v_m) const {
+    if (dist_ == nullptr) return 0.0;
+    const double gx = u_m * inv_resolution_;
+    const double gy = v_m * inv_resolution_;
+    assert(gx >= 0.0 && gy >= 0.0 && gx < width_d_ + 1.0 && gy < height_d_ + 1.0 &&
+           "ObstacleDistanceOnMapFrame: the point is off the map");
+    return dist_[static_cast<std::size_t>(static_cast<int>(gy) + 1) * static_cast<std::size_t>(stride_) +
+                 static_cast<std::size_t>(static_cast<int>(gx) + 1)];
   }
 
   /// d_obs in metres as a continuous field of world coordinates (frame_id()): bicubic
