@@ -87,7 +87,7 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
   known_ = false;  // until the search below has run: Lower knows nothing
   // Cells covering the closed rectangle [0, width] x [0, height] (a position on the far border
   // lies in the last cell), at most kMaxCells of them: huge maps get coarser cells (any cell
-  // with 0.9 cell > step gives a valid bound, only a weaker one).
+  // with 0.99 cell > step gives a valid bound, only a weaker one).
   constexpr double kMaxCells = 4194304.0;
   if (!(std::isfinite(bounds.width_m) && std::isfinite(bounds.height_m) && cell_m > 0.0)) return;
   auto cells = [&bounds](double c) {
@@ -95,7 +95,7 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
   };
   while (cells(cell_m) > kMaxCells) cell_m *= 2.0;
   cell_m_ = cell_m;
-  per_hop_m_ = 0.9 * cell_m - step_m;
+  per_hop_m_ = 0.99 * cell_m - step_m;
   if (!(per_hop_m_ > 0.0)) return;
   nx_ = static_cast<int>(std::floor(bounds.width_m / cell_m)) + 1;
   ny_ = static_cast<int>(std::floor(bounds.height_m / cell_m)) + 1;

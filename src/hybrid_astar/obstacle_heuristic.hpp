@@ -45,10 +45,12 @@ class ObstacleHeuristic {
 /// (8-connected, every hop counts 1); a cell is blocked only when the checker says no reference
 /// point in it can be free at any heading. Why the bound holds: an accepted shot's samples are
 /// free poses (checked, or certified by the clearance skips), no more than `step` apart along the
-/// path, from the node to (within rounding) the goal. Picking from them points at most H = 0.9
-/// cell apart along the path — each pick but the last covers more than H - step — gives a walk
-/// through unblocked, 8-adjacent cells, so D <= picks and a shot of length L has
-/// L > (D - 1) (H - step); Lower returns (D - 2) (H - step), one hop to spare for rounding.
+/// path, from the node to (within rounding) the goal. Picking from them points at most
+/// H = 0.99 cell apart along the path — each hop but the last covers more than H - step — gives
+/// a walk through unblocked, 8-adjacent cells (two points less than a cell apart lie in the same
+/// or adjacent cells). With one more hop from the last sample to the goal itself (a rounding
+/// error away, possibly across a cell border), D <= hops + 1 and a shot of length L has
+/// L > (D - 2) (H - step), which is what Lower returns.
 class ShotBound {
  public:
   /// Computes the hop counts over cells of `cell_m` (coarser on maps of more than 4 M such
