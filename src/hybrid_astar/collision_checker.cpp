@@ -60,7 +60,7 @@ void CircleFootprintChecker::Init(const Footprint& footprint, const Options& opt
   const int n = options.num_circles > 0 ? options.num_circles : footprint.CirclesForExcess(options.max_circle_excess_m);
   circles_ = footprint.CoveringCircles(n);
   for (const Circle& c : circles_) {
-    if (c.center_m.y() != 0.0)  // FreeDistance's map path relies on it
+    if (c.center_m.y() != 0.0)  // FreeDistance relies on it
       throw std::logic_error("CircleFootprintChecker: a covering circle off the body's centre line");
   }
   bounding_.center_m = {(footprint.front_m - footprint.rear_m) / 2.0, 0.0};
@@ -80,60 +80,59 @@ double CircleFootprintChecker::InsideMargin(double x_m, double y_m) const {
   return std::min(std::min(lx, bounds_.width_m - lx), std::min(ly, bounds_.height_m - ly));
 }
 
-double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_theta, double sin_theta) const {
-  const double slack = error_m_ + options_.safety_margin_m;
-  if (map_ != nullptr) {
-    // The body in the map's own frame, transformed once: each circle then needs no rotation
-    // for the border test nor for the grid look-up.
-    const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
-    const double u = bounds_cos_ * dx + bounds_sin_ * dy, v = -bounds_sin_ * dx + bounds_cos_ * dy;
-    const double c = bounds_cos_ * cos_theta + bounds_sin_ * sin_theta;
-    const double s = -bounds_sin_ * cos_theta + bounds_cos_ * sin_theta;
-    const double width = bounds_.width_m, height = bounds_.height_m;
-    auto inside = [width, height](double cu, double cv) {
-      return std::min(std::min(cu, width - cu), std::min(cv, height - cv));
-    };
-    {
-      const double cu = u + c * bounding_.center_m.x(), cv = v + s * bounding_.center_m.x();
-      const double margin = inside(cu, cv);
-      if (margin >= bounding_.radius_m) {
-        // (Inside the map, as the circle's margin shows: the look-up needs no clamping.)
-        const double free = std::min(map_->ObstacleDistanceOnMapFrame(cu, cv) - slack, margin) - bounding_.radius_m;
-        if (free >= 0.0) return free;
-      }
-    }
-    double free = 1e300;
-    for (const Circle& circle : circles_) {
-      // (The covering circles lie on the body's centre line, y = 0: see Init.)
-      const double cu = u + c * circle.center_m.x(), cv = v + s * circle.center_m.x();
-      const double margin = inside(cu, cv) - circle.radius_m;
-      if (!(margin >= 0.0)) return margin;  // off the map (or a NaN pose: NaN, "may collide")
-      const double d = std::min(map_->ObstacleDistanceOnMapFrame(cu, cv) - slack - circle.radius_m, margin);
-      if (d < 0.0) return d;
-      free = std::min(free, d);
-    }
-    return free;
-  }
+namespace {
+
+// FreeDistance for the body at (u, v) with heading (c, s), all in the map's own frame (metres
+// from its corner), with `clearance(cu, cv)` the field's value at a circle centre given in that
+// frame — a centre on the map, as the circle's border margin has shown by then. The bounding
+// circle first, then every covering circle (they lie on the body's centre line: see Init).
+template <typename Clearance>
+double FreeDistanceInMapFrame(double u, double v, double c, double s, const Circle& bounding,
+                              const std::vector<Circle>& circles, double width, double height, double slack,
+                              const Clearance& clearance) {
+  auto inside = [width, height](double cu, double cv) {
+    return std::min(std::min(cu, width - cu), std::min(cv, height - cv));
+  };
   {
-    const double cx = x_m + cos_theta * bounding_.center_m.x();
-    const double cy = y_m + sin_theta * bounding_.center_m.x();
-    const double inside = InsideMargin(cx, cy);
-    if (inside >= bounding_.radius_m) {
-      const double free = std::min(Clearance(cx, cy) - slack, inside) - bounding_.radius_m;
+    const double cu = u + c * bounding.center_m.x(), cv = v + s * bounding.center_m.x();
+    const double margin = inside(cu, cv);
+    if (margin >= bounding.radius_m) {
+      const double free = std::min(clearance(cu, cv) - slack, margin) - bounding.radius_m;
       if (free >= 0.0) return free;
     }
   }
   double free = 1e300;
-  for (const Circle& c : circles_) {
-    const double cx = x_m + cos_theta * c.center_m.x() - sin_theta * c.center_m.y();
-    const double cy = y_m + sin_theta * c.center_m.x() + cos_theta * c.center_m.y();
-    const double inside = InsideMargin(cx, cy) - c.radius_m;
-    if (inside < 0.0) return inside;
-    const double d = std::min(Clearance(cx, cy) - slack - c.radius_m, inside);
+  for (const Circle& circle : circles) {
+    const double cu = u + c * circle.center_m.x(), cv = v + s * circle.center_m.x();
+    const double margin = inside(cu, cv) - circle.radius_m;
+    if (!(margin >= 0.0)) return margin;  // off the map (or a NaN pose: NaN, "may collide")
+    const double d = std::min(clearance(cu, cv) - slack - circle.radius_m, margin);
     if (d < 0.0) return d;
     free = std::min(free, d);
   }
   return free;
+}
+
+}  // namespace
+
+double CircleFootprintChecker::FreeDistance(double x_m, double y_m, double cos_theta, double sin_theta) const {
+  // The body in the map's own frame, transformed once: each circle then needs no rotation for
+  // the border test, nor for a distance map's look-up.
+  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+  const double u = bounds_cos_ * dx + bounds_sin_ * dy, v = -bounds_sin_ * dx + bounds_cos_ * dy;
+  const double c = bounds_cos_ * cos_theta + bounds_sin_ * sin_theta;
+  const double s = -bounds_sin_ * cos_theta + bounds_cos_ * sin_theta;
+  const double slack = error_m_ + options_.safety_margin_m;
+  if (map_ != nullptr) {
+    // (On the map, where the look-up needs no clamping.)
+    return FreeDistanceInMapFrame(u, v, c, s, bounding_, circles_, bounds_.width_m, bounds_.height_m, slack,
+                                  [this](double cu, double cv) { return map_->ObstacleDistanceOnMapFrame(cu, cv); });
+  }
+  return FreeDistanceInMapFrame(u, v, c, s, bounding_, circles_, bounds_.width_m, bounds_.height_m, slack,
+                                [this](double cu, double cv) {
+                                  const Eigen::Vector2d p = bounds_.origin.Transform({cu, cv});
+                                  return field_->Evaluate(p.x(), p.y(), nullptr);
+                                });
 }
 
 double CircleFootprintChecker::SweepFactor(double curvature_per_m) const {
