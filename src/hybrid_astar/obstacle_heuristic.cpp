@@ -8,25 +8,39 @@
 namespace rteb {
 namespace hybrid_astar_detail {
 
-void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m,
-                              const Pose2& goal) {
+void CellGrid::Reset(const MapBounds& bounds, double cell_m, int nx, int ny) {
   bounds_ = bounds;
   cos_ = std::cos(bounds.origin.theta());
   sin_ = std::sin(bounds.origin.theta());
   cell_m_ = cell_m;
-  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width_m / cell_m - 1e-9)));
-  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height_m / cell_m - 1e-9)));
-  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  nx_ = nx;
+  ny_ = ny;
+}
+
+int CellGrid::CellOf(double x_m, double y_m) const {
+  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
+  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
+  const double fi = std::floor(lx / cell_m_), fj = std::floor(ly / cell_m_);
+  if (!(fi >= 0.0 && fj >= 0.0 && fi < nx_ && fj < ny_)) return -1;
+  return static_cast<int>(fj) * nx_ + static_cast<int>(fi);
+}
+
+bool CellGrid::Open(const CollisionChecker& checker, int i, int j) const {
+  const Eigen::Vector2d c = bounds_.origin.Transform({(i + 0.5) * cell_m_, (j + 0.5) * cell_m_});
+  return !checker.RegionBlocked(c.x(), c.y(), cell_m_ * std::sqrt(0.5));
+}
+
+void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m,
+                              const Pose2& goal) {
+  grid_.Reset(bounds, cell_m, std::max(1, static_cast<int>(std::ceil(bounds.width_m / cell_m - 1e-9))),
+              std::max(1, static_cast<int>(std::ceil(bounds.height_m / cell_m - 1e-9))));
+  const int nx = grid_.nx(), ny = grid_.ny();
+  const std::size_t n = grid_.size();
   dist_.assign(n, std::numeric_limits<float>::infinity());
   blocked_.assign(n, 0);
-  const double half_diagonal = cell_m * std::sqrt(0.5);
-  for (int j = 0; j < ny_; ++j) {
-    for (int i = 0; i < nx_; ++i) {
-      const Eigen::Vector2d c = bounds.origin.Transform({(i + 0.5) * cell_m, (j + 0.5) * cell_m});
-      blocked_[static_cast<std::size_t>(j) * nx_ + i] = checker.RegionBlocked(c.x(), c.y(), half_diagonal) ? 1 : 0;
-    }
-  }
-  const int g = CellOf(goal.x(), goal.y());
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) blocked_[static_cast<std::size_t>(j) * nx + i] = grid_.Open(checker, i, j) ? 0 : 1;
+  const int g = grid_.CellOf(goal.x(), goal.y());
   if (g < 0) return;
   heap_.clear();
   dist_[static_cast<std::size_t>(g)] = 0.0f;
@@ -38,13 +52,13 @@ void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& 
     const auto [d, c] = heap_.back();
     heap_.pop_back();
     if (d > dist_[static_cast<std::size_t>(c)]) continue;
-    const int ci = c % nx_, cj = c / nx_;
+    const int ci = c % nx, cj = c / nx;
     for (int dj = -1; dj <= 1; ++dj) {
       for (int di = -1; di <= 1; ++di) {
         if (di == 0 && dj == 0) continue;
         const int ni = ci + di, nj = cj + dj;
-        if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_) continue;
-        const int nc = nj * nx_ + ni;
+        if (ni < 0 || nj < 0 || ni >= nx || nj >= ny) continue;
+        const int nc = nj * nx + ni;
         if (blocked_[static_cast<std::size_t>(nc)]) continue;
         const float nd = d + ((di != 0 && dj != 0) ? kDiag : 1.0f);
         if (nd < dist_[static_cast<std::size_t>(nc)]) {
@@ -57,33 +71,22 @@ void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& 
   }
 }
 
-int ObstacleHeuristic::CellOf(double x_m, double y_m) const {
-  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
-  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
-  const int i = static_cast<int>(std::floor(lx / cell_m_)), j = static_cast<int>(std::floor(ly / cell_m_));
-  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
-  return j * nx_ + i;
-}
-
 double ObstacleHeuristic::Lookup(double x_m, double y_m) const {
-  const int c = CellOf(x_m, y_m);
+  const int c = grid_.CellOf(x_m, y_m);
   if (c < 0) return std::numeric_limits<double>::infinity();
   const float d = dist_[static_cast<std::size_t>(c)];
   if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
-  return std::max(0.0, (static_cast<double>(d) / 1.0824 - 2.0) * cell_m_);
+  return std::max(0.0, (static_cast<double>(d) / 1.0824 - 2.0) * grid_.cell_m());
 }
 
 double ObstacleHeuristic::Distance(double x_m, double y_m) const {
-  const int c = CellOf(x_m, y_m);
+  const int c = grid_.CellOf(x_m, y_m);
   if (c < 0) return std::numeric_limits<double>::infinity();
-  return static_cast<double>(dist_[static_cast<std::size_t>(c)]) * cell_m_;
+  return static_cast<double>(dist_[static_cast<std::size_t>(c)]) * grid_.cell_m();
 }
 
 void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m, double step_m,
                       const Pose2& goal) {
-  bounds_ = bounds;
-  cos_ = std::cos(bounds.origin.theta());
-  sin_ = std::sin(bounds.origin.theta());
   known_ = false;  // until the search below has run: Lower knows nothing
   // Cells covering the closed rectangle [0, width] x [0, height] (a position on the far border
   // lies in the last cell), at most kMaxCells of them: huge maps get coarser cells (any cell
@@ -94,46 +97,35 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
     return (std::floor(bounds.width_m / c) + 1.0) * (std::floor(bounds.height_m / c) + 1.0);
   };
   while (cells(cell_m) > kMaxCells) cell_m *= 2.0;
-  cell_m_ = cell_m;
   per_hop_m_ = 0.99 * cell_m - step_m;
   if (!(per_hop_m_ > 0.0)) return;
-  nx_ = static_cast<int>(std::floor(bounds.width_m / cell_m)) + 1;
-  ny_ = static_cast<int>(std::floor(bounds.height_m / cell_m)) + 1;
-  const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  hops_.assign(n, -1);
-  queue_.clear();
-  // The goal's own cell first (its pose is free, so its cell is not blocked), then the rest
-  // breadth-first; a cell's blocking test runs when the search first reaches it.
-  const double dx = goal.x() - bounds.origin.x(), dy = goal.y() - bounds.origin.y();
-  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
-  const double fgi = std::floor(lx / cell_m), fgj = std::floor(ly / cell_m);
-  if (!(fgi >= 0.0 && fgj >= 0.0 && fgi < nx_ && fgj < ny_)) return;  // the goal off the grid: nothing known
-  const int gi = static_cast<int>(fgi), gj = static_cast<int>(fgj);
+  grid_.Reset(bounds, cell_m, static_cast<int>(std::floor(bounds.width_m / cell_m)) + 1,
+              static_cast<int>(std::floor(bounds.height_m / cell_m)) + 1);
+  const int g = grid_.CellOf(goal.x(), goal.y());
+  if (g < 0) return;  // the goal off the grid: nothing known
   known_ = true;
-  std::vector<unsigned char>& tested = tested_;
-  tested.assign(n, 0);
-  const double half_diagonal = cell_m * std::sqrt(0.5);
-  auto open = [&](int i, int j) {
-    const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
-    if (tested[c]) return false;
-    tested[c] = 1;
-    const Eigen::Vector2d centre = bounds.origin.Transform({(i + 0.5) * cell_m, (j + 0.5) * cell_m});
-    return !checker.RegionBlocked(centre.x(), centre.y(), half_diagonal);
-  };
-  const int g = gj * nx_ + gi;
-  tested[static_cast<std::size_t>(g)] = 1;
+  // The goal's own cell first (its pose is free, so its cell is open), then the rest
+  // breadth-first; a cell's blocking test runs when the search first reaches it.
+  const int nx = grid_.nx(), ny = grid_.ny();
+  hops_.assign(grid_.size(), kUnreached);
+  queue_.clear();
   hops_[static_cast<std::size_t>(g)] = 0;
   queue_.push_back(g);
   for (std::size_t head = 0; head < queue_.size(); ++head) {
     const int c = queue_[head];
-    const int ci = c % nx_, cj = c / nx_, next = hops_[static_cast<std::size_t>(c)] + 1;
+    const int ci = c % nx, cj = c / nx, next = hops_[static_cast<std::size_t>(c)] + 1;
     for (int dj = -1; dj <= 1; ++dj) {
       for (int di = -1; di <= 1; ++di) {
         const int ni = ci + di, nj = cj + dj;
-        if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_ || !open(ni, nj)) continue;
-        const int nc = nj * nx_ + ni;
-        hops_[static_cast<std::size_t>(nc)] = next;
-        queue_.push_back(nc);
+        if (ni < 0 || nj < 0 || ni >= nx || nj >= ny) continue;
+        int& hops = hops_[static_cast<std::size_t>(nj * nx + ni)];
+        if (hops != kUnreached) continue;  // reached, or found blocked, before
+        if (!grid_.Open(checker, ni, nj)) {
+          hops = kBlocked;
+          continue;
+        }
+        hops = next;
+        queue_.push_back(nj * nx + ni);
       }
     }
   }
@@ -141,12 +133,10 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
 
 double ShotBound::Lower(double x_m, double y_m) const {
   if (!known_) return -1.0;
-  const double dx = x_m - bounds_.origin.x(), dy = y_m - bounds_.origin.y();
-  const double lx = cos_ * dx + sin_ * dy, ly = -sin_ * dx + cos_ * dy;
-  const double fi = std::floor(lx / cell_m_), fj = std::floor(ly / cell_m_);
-  if (!(fi >= 0.0 && fj >= 0.0 && fi < nx_ && fj < ny_)) return -1.0;  // outside the grid: nothing known
-  const int hops = hops_[static_cast<std::size_t>(fj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(fi)];
-  if (hops < 0) return std::numeric_limits<double>::infinity();
+  const int c = grid_.CellOf(x_m, y_m);
+  if (c < 0) return -1.0;  // outside the grid: nothing known
+  const int hops = hops_[static_cast<std::size_t>(c)];
+  if (hops < 0) return std::numeric_limits<double>::infinity();  // unreached or blocked
   return (hops - 2) * per_hop_m_;
 }
 

@@ -1,4 +1,5 @@
-// Private: the 2-D obstacle-aware cost-to-go of the admissible heuristic.
+// Private: the 2-D searches of the hybrid A* search — the obstacle-aware cost-to-go of the
+// admissible and obstacle-aware heuristics, and the shot bound.
 #pragma once
 
 #include <limits>
@@ -9,6 +10,28 @@
 
 namespace rteb {
 namespace hybrid_astar_detail {
+
+/// A square grid over a map's bounds, in the map's own frame: nx x ny cells of cell_m from the
+/// bounds' corner, cell (i, j) at index j * nx + i.
+class CellGrid {
+ public:
+  void Reset(const MapBounds& bounds, double cell_m, int nx, int ny);
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  std::size_t size() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
+  double cell_m() const { return cell_m_; }
+  /// The index of the cell that holds (x_m, y_m), or -1 off the grid (and for NaN).
+  int CellOf(double x_m, double y_m) const;
+  /// False only when the checker says no reference point in cell (i, j) can be free at any
+  /// heading (CollisionChecker::RegionBlocked over the disc through the cell's corners).
+  bool Open(const CollisionChecker& checker, int i, int j) const;
+
+ private:
+  MapBounds bounds_;
+  double cos_ = 1.0, sin_ = 0.0;
+  double cell_m_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+};
 
 /// Dijkstra from the goal over a square grid covering the map bounds (8-connected, edge costs
 /// 1 and sqrt 2 cells). A cell is blocked only when the checker says no reference point in it
@@ -27,12 +50,7 @@ class ObstacleHeuristic {
   double Distance(double x_m, double y_m) const;
 
  private:
-  int CellOf(double x_m, double y_m) const;
-
-  MapBounds bounds_;
-  double cos_ = 1.0, sin_ = 0.0;
-  double cell_m_ = 1.0;
-  int nx_ = 0, ny_ = 0;
+  CellGrid grid_;
   std::vector<float> dist_;
   std::vector<unsigned char> blocked_;
   std::vector<std::pair<float, int>> heap_;
@@ -62,13 +80,12 @@ class ShotBound {
   double Lower(double x_m, double y_m) const;
 
  private:
-  MapBounds bounds_;
-  double cos_ = 1.0, sin_ = 0.0;
-  double cell_m_ = 1.0, per_hop_m_ = 0.0;
-  int nx_ = 0, ny_ = 0;
-  std::vector<int> hops_;  // -1: not reached
+  static constexpr int kUnreached = -1, kBlocked = -2;
+
+  CellGrid grid_;
+  double per_hop_m_ = 0.0;
+  std::vector<int> hops_;  // per cell: hops to the goal's cell, kUnreached or kBlocked
   std::vector<int> queue_;
-  std::vector<unsigned char> tested_;
   bool known_ = false;  // false: Lower knows nothing (not built, or the goal off the grid)
 };
 
