@@ -142,11 +142,6 @@ struct HybridAStar::Impl {
   ObstacleHeuristic obstacle;
   std::vector<int> chain;
   std::vector<double> end_clearance;  // TraceRay's output, one per primitive of the ray
-  // A pose's (x, y, theta) bin, as integer coordinates.
-  struct Bin {
-    std::int64_t ix, iy;
-    int it;
-  };
   // Every primitive's child constants, ray after ray (Ray::first_child is a ray's first), side
   // by side so that an expansion's first pass runs over all of its children in one loop.
   struct ChildTable {
@@ -177,7 +172,6 @@ struct HybridAStar::Impl {
   // kShotsBeforeBound shots have failed; forgotten by every Plan and Resume (the map may change).
   hybrid_astar_detail::ShotBound shot_bound;
   bool shot_bound_built = false;
-  double shot_bound_cell_m = 0.5;
   static constexpr int kShotsBeforeBound = 16;
   HybridAStarStatistics totals;  // of the search so far, over Plan and every Resume
   double bin_m = 0.5;
@@ -356,6 +350,10 @@ struct HybridAStar::Impl {
   }
 
   // The (x, y, theta) bin of a pose, as integer coordinates; theta in [-pi, pi].
+  struct Bin {
+    std::int64_t ix, iy;
+    int it;
+  };
   Bin BinOf(double x, double y, double theta) const {
     // (theta + pi) * inv_heading_bin is in [0, heading_bins] here, where truncation is floor.
     int it = static_cast<int>((theta + kPi) * inv_heading_bin);
@@ -402,21 +400,20 @@ struct HybridAStar::Impl {
       // wrap does not cover it, so wrap and bin each child here.
       for (std::size_t k = 0; k < count; ++k) {
         children.theta[k] = WrapAngle(node.theta + table.dtheta[k]);
-        const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
-        const std::size_t slot = bins.Slot(b.ix, b.iy, b.it);
-        children.slot[k] = slot == BinIndex::kNoSlot ? -1.0 : static_cast<double>(slot);
+        children.slot[k] = SlotOfChild(k);
       }
     }
   }
-  // Debug builds: child k's slot is the one BinOf and BinIndex::Slot give.
-  bool SlotIsBinOf(std::size_t k) const {
+  // Child k's dense slot as BinOf and BinIndex::Slot give it, as the kernel stores it (-1 when
+  // hashed).
+  double SlotOfChild(std::size_t k) const {
     const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
     const std::size_t slot = bins.Slot(b.ix, b.iy, b.it);
-    return slot == BinIndex::kNoSlot ? children.slot[k] < 0.0 : children.slot[k] == static_cast<double>(slot);
+    return slot == BinIndex::kNoSlot ? -1.0 : static_cast<double>(slot);
   }
   // The cost g of child k's bin when the bin is in use, otherwise +infinity (see BinRecord).
   double SlotCost(std::size_t k) const {
-    assert(SlotIsBinOf(k) && "the child kernel's bin differs from BinOf's");
+    assert(children.slot[k] == SlotOfChild(k) && "the child kernel's bin differs from BinOf's");
     const double slot = children.slot[k];
     if (slot >= 0.0) return bins.CostAt(static_cast<std::size_t>(slot));
     const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
@@ -484,12 +481,13 @@ struct HybridAStar::Impl {
       return false;
     }
     *path = rs.Shortest(from, goal);
-    if (path->valid()) *distance_bound = std::min(*distance_bound, path->length_m);
-    if (path->valid() && path->length_m <= lower) {
+    if (!path->valid()) return false;
+    *distance_bound = std::min(*distance_bound, path->length_m);
+    if (path->length_m <= lower) {
       ++totals.analytic_shots_bounded;
       return false;
     }
-    bool free = path->valid();
+    bool free = true;
     Pose2 q = from;
     for (int i = 0; free && i < path->num_segments; ++i) {
       const double len = path->segments[static_cast<std::size_t>(i)].length_m;
@@ -644,7 +642,6 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
   s.inv_heading_bin = o.heading_bins / kTwoPi;
   s.start_shot_tried = false;
   s.shot_bound_built = false;
-  s.shot_bound_cell_m = SnapToResolution(std::min(0.5, s.bin_m), bounds.resolution_m);
   if (o.heuristic != HybridAStarHeuristic::kPaper && o.analytic_shot_interval > 0) {
     // The 2-D field costs milliseconds; a free shot from the start makes it unnecessary.
     ReedsSheppPath shot;
@@ -776,7 +773,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         if (o.bound_analytic_shots && !s.shot_bound_built && stats.analytic_shots >= kShotsBeforeBound) {
           // A search that long is likely to fail many more shots: bound them (a few per cent of
           // the search so far, and never part of a short one).
-          s.shot_bound.Build(*s.checker, s.checker->Bounds(), s.shot_bound_cell_m, step, s.goal);
+          // 0.5 m cells (the bins, when smaller), a whole number of map cells.
+          const MapBounds bounds = s.checker->Bounds();
+          s.shot_bound.Build(*s.checker, bounds, SnapToResolution(std::min(0.5, s.bin_m), bounds.resolution_m), step,
+                             s.goal);
           s.shot_bound_built = true;
         }
       }
