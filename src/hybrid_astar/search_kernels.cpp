@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rteb/core/angle.hpp"
+#include "rteb/core/cpu_dispatch.hpp"
 
 // The floor below relies on (v + K) - K being computed as written, which -ffast-math's
 // reassociation would fold to v (and the slots would then be fractions, out of the index).
@@ -10,17 +11,6 @@
 #error "search_kernels.cpp must not be compiled with -ffast-math (CMakeLists.txt adds -fno-fast-math)"
 #endif
 
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
-#define RTEB_HYBRID_ASTAR_X86_DISPATCH 1
-#else
-#define RTEB_HYBRID_ASTAR_X86_DISPATCH 0
-#endif
-
-#if defined(__GNUC__) || defined(__clang__)
-#define RTEB_HYBRID_ASTAR_INLINE inline __attribute__((always_inline))
-#else
-#define RTEB_HYBRID_ASTAR_INLINE inline
-#endif
 
 namespace rteb {
 namespace hybrid_astar_detail {
@@ -29,7 +19,7 @@ namespace {
 // floor(v) for |v| < 2^51 (other values give a meaningless number): adding and subtracting
 // 1.5 * 2^52 rounds to the nearest integer exactly, and the comparison corrects it downwards —
 // plain arithmetic, which vectorises where the baseline ISA has no rounding instruction.
-RTEB_HYBRID_ASTAR_INLINE double FloorOfSmall(double v) {
+RTEB_ALWAYS_INLINE double FloorOfSmall(double v) {
   constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52
   const double r = (v + kRound) - kRound;
   return r - (r > v ? 1.0 : 0.0);
@@ -37,7 +27,7 @@ RTEB_HYBRID_ASTAR_INLINE double FloorOfSmall(double v) {
 
 // One loop over the children; the selects are written as selects between computed values, so
 // that nothing in the loop branches.
-RTEB_HYBRID_ASTAR_INLINE void ChildrenBody(const ChildKernelInput& in, std::size_t count,
+RTEB_ALWAYS_INLINE void ChildrenBody(const ChildKernelInput& in, std::size_t count,
                                            const double* __restrict dx, const double* __restrict dy,
                                            const double* __restrict dtheta, const double* __restrict base,
                                            const double* __restrict steering, const double* __restrict forward,
@@ -76,18 +66,10 @@ void ChildrenPortable(const ChildKernelInput& in, std::size_t count, const Child
   ChildrenBody(in, count, a.dx, a.dy, a.dtheta, a.base_cost, a.steering, a.forward, a.x, a.y, a.theta, a.g, a.slot);
 }
 
-#if RTEB_HYBRID_ASTAR_X86_DISPATCH
+#if RTEB_X86_DISPATCH
 __attribute__((target("avx2"))) void ChildrenAvx2(const ChildKernelInput& in, std::size_t count,
                                                   const ChildKernelArrays& a) {
   ChildrenBody(in, count, a.dx, a.dy, a.dtheta, a.base_cost, a.steering, a.forward, a.x, a.y, a.theta, a.g, a.slot);
-}
-
-bool HasAvx2() {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
 }
 #endif
 
@@ -99,8 +81,8 @@ bool& ForcePortableSearchKernels() {
 }
 
 void ComputeChildren(const ChildKernelInput& in, std::size_t count, const ChildKernelArrays& a) {
-#if RTEB_HYBRID_ASTAR_X86_DISPATCH
-  if (HasAvx2() && !ForcePortableSearchKernels()) {
+#if RTEB_X86_DISPATCH
+  if (CpuHasAvx2() && !ForcePortableSearchKernels()) {
     ChildrenAvx2(in, count, a);
     return;
   }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
 #include <immintrin.h>
 #endif
 
@@ -14,13 +14,8 @@ namespace {
 
 // The bodies are written once and compiled twice (portable and AVX2 wrappers below); the loops
 // are simple enough for the compiler to vectorise in both.
-#if defined(__GNUC__) || defined(__clang__)
-#define RTEB_VORONOI_INLINE inline __attribute__((always_inline))
-#else
-#define RTEB_VORONOI_INLINE inline
-#endif
 
-RTEB_VORONOI_INLINE void MarkObstacleRowBody(const CellState* __restrict cells, bool unknown_is_site,
+RTEB_ALWAYS_INLINE void MarkObstacleRowBody(const CellState* __restrict cells, bool unknown_is_site,
                                              std::uint8_t* __restrict flags, const std::int32_t* __restrict prev,
                                              std::int32_t* __restrict out, int w, int y) {
   const auto* c = reinterpret_cast<const std::uint8_t*>(cells);
@@ -35,7 +30,7 @@ RTEB_VORONOI_INLINE void MarkObstacleRowBody(const CellState* __restrict cells, 
   }
 }
 
-RTEB_VORONOI_INLINE void CombineColumnRowBody(const std::int32_t* __restrict stored, std::int32_t* __restrict running,
+RTEB_ALWAYS_INLINE void CombineColumnRowBody(const std::int32_t* __restrict stored, std::int32_t* __restrict running,
                                               const std::uint8_t* __restrict flags, int w, int y,
                                               std::int32_t* __restrict nearest) {
   for (int x = 0; x < w; ++x) {
@@ -54,7 +49,7 @@ RTEB_VORONOI_INLINE void CombineColumnRowBody(const std::int32_t* __restrict sto
 // (finite, non-zero distances) every quantity lies in [0, 2^31) — labels are within 32001 cells
 // and a cell is never closer to another site than to its own — and for the other lanes the
 // wrapped values are discarded.
-RTEB_VORONOI_INLINE void VoronoiEdgesBody(const std::int32_t* __restrict sq_c, const Label* __restrict lab_c,
+RTEB_ALWAYS_INLINE void VoronoiEdgesBody(const std::int32_t* __restrict sq_c, const Label* __restrict lab_c,
                                           const std::int32_t* __restrict sq_n, const Label* __restrict lab_n,
                                           int count, int x0, int yc, int dx, int dy, std::uint8_t* __restrict mark_c,
                                           std::uint8_t* __restrict mark_n) {
@@ -80,11 +75,11 @@ RTEB_VORONOI_INLINE void VoronoiEdgesBody(const std::int32_t* __restrict sq_c, c
   }
 }
 
-RTEB_VORONOI_INLINE void OrMarksBody(std::uint8_t* __restrict mark, const std::uint8_t* __restrict other, int w) {
+RTEB_ALWAYS_INLINE void OrMarksBody(std::uint8_t* __restrict mark, const std::uint8_t* __restrict other, int w) {
   for (int x = 0; x < w; ++x) mark[x] = static_cast<std::uint8_t>(mark[x] | other[x]);
 }
 
-RTEB_VORONOI_INLINE void VoronoiSitesRowBody(const std::uint8_t* __restrict mark, std::uint8_t* __restrict flags,
+RTEB_ALWAYS_INLINE void VoronoiSitesRowBody(const std::uint8_t* __restrict mark, std::uint8_t* __restrict flags,
                                              const std::int32_t* __restrict below, std::int32_t* __restrict col, int w,
                                              int y) {
   if (below != nullptr) {
@@ -119,7 +114,7 @@ void VoronoiEdgesGeneric(const std::int32_t* sq_c, const Label* lab_c, const std
   VoronoiEdgesBody(sq_c, lab_c, sq_n, lab_n, count, x0, yc, dx, dy, mark_c, mark_n);
 }
 
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
 __attribute__((target("avx2"))) void OrMarksAvx2(std::uint8_t* mark, const std::uint8_t* other, int w) {
   OrMarksBody(mark, other, w);
 }
@@ -217,7 +212,7 @@ float FieldOf(float d, std::int32_t vor_sq, const FieldParams& p) {
 }
 
 void OrMarks(std::uint8_t* mark, const std::uint8_t* other, int w) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return OrMarksAvx2(mark, other, w);
 #endif
   OrMarksGeneric(mark, other, w);
@@ -225,7 +220,7 @@ void OrMarks(std::uint8_t* mark, const std::uint8_t* other, int w) {
 
 void VoronoiSitesRow(const std::uint8_t* mark, std::uint8_t* flags, const std::int32_t* below, std::int32_t* col,
                      int w, int y) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return VoronoiSitesRowAvx2(mark, flags, below, col, w, y);
 #endif
   VoronoiSitesRowGeneric(mark, flags, below, col, w, y);
@@ -233,7 +228,7 @@ void VoronoiSitesRow(const std::uint8_t* mark, std::uint8_t* flags, const std::i
 
 void MarkObstacleRow(const CellState* cells, bool unknown_is_site, std::uint8_t* flags, const std::int32_t* prev,
                      std::int32_t* out, int w, int y) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return MarkObstacleRowAvx2(cells, unknown_is_site, flags, prev, out, w, y);
 #endif
   MarkObstacleRowGeneric(cells, unknown_is_site, flags, prev, out, w, y);
@@ -241,7 +236,7 @@ void MarkObstacleRow(const CellState* cells, bool unknown_is_site, std::uint8_t*
 
 void CombineColumnRow(const std::int32_t* stored, std::int32_t* running, const std::uint8_t* flags, int w, int y,
                       std::int32_t* nearest) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return CombineColumnRowAvx2(stored, running, flags, w, y, nearest);
 #endif
   CombineColumnRowGeneric(stored, running, flags, w, y, nearest);
@@ -249,7 +244,7 @@ void CombineColumnRow(const std::int32_t* stored, std::int32_t* running, const s
 
 void VoronoiEdges(const std::int32_t* sq_c, const Label* lab_c, const std::int32_t* sq_n, const Label* lab_n,
                   int count, int x0, int yc, int dx, int dy, std::uint8_t* mark_c, std::uint8_t* mark_n) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return VoronoiEdgesAvx2(sq_c, lab_c, sq_n, lab_n, count, x0, yc, dx, dy, mark_c, mark_n);
 #endif
   VoronoiEdgesGeneric(sq_c, lab_c, sq_n, lab_n, count, x0, yc, dx, dy, mark_c, mark_n);
@@ -257,7 +252,7 @@ void VoronoiEdges(const std::int32_t* sq_c, const Label* lab_c, const std::int32
 
 void DistanceAndFieldRow(const std::int32_t* sq_obs, const std::int32_t* sq_vor, int w, const FieldParams& p,
                          float* dist, float* field) {
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return DistanceAndFieldRowAvx2(sq_obs, sq_vor, w, p, dist, field);
 #endif
   for (int x = 0; x < w; ++x) {

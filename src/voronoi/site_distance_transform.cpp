@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
 #include <immintrin.h>
 #endif
 
@@ -213,7 +213,7 @@ bool WindowRowGeneric(std::int32_t* keys, const std::int32_t* nearest_row, int w
   return WindowRowBody(keys, nearest_row, w, y, max_sq, out_d, out_l);
 }
 
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
 // WindowRowBody with AVX2 intrinsics: a chunk is two vectors of 8 keys.
 static_assert(kChunk == 16, "the AVX2 window kernel holds a chunk in two vectors");
 __attribute__((target("avx2"))) bool WindowRowAvx2(std::int32_t* keys, const std::int32_t* nearest_row, int w, int y,
@@ -297,7 +297,7 @@ bool SiteDistanceTransform::SolveRowWindowed(int y, const std::int32_t* nearest_
   std::int32_t* out_d = &sqdist_[Pad(0, y)];
   Label* out_l = &label_[Pad(0, y)];
   const auto max_sq = static_cast<std::int32_t>(max_sqdist_);
-#if RTEB_VORONOI_X86_DISPATCH
+#if RTEB_X86_DISPATCH
   if (HasAvx2()) return WindowRowAvx2(keys, nearest_row, width_, y, max_sq, out_d, out_l);
 #endif
   return WindowRowGeneric(keys, nearest_row, width_, y, max_sq, out_d, out_l);

@@ -10,13 +10,8 @@
 #include <limits>
 #include <vector>
 
-// Hot loops are compiled twice on x86-64 with GCC or Clang, for the baseline ISA and for AVX2, and
-// chosen at run time (HasAvx2) so that the binary still runs on any x86-64.
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
-#define RTEB_VORONOI_X86_DISPATCH 1
-#else
-#define RTEB_VORONOI_X86_DISPATCH 0
-#endif
+// Hot loops are compiled twice (rteb/core/cpu_dispatch.hpp) and chosen at run time (HasAvx2).
+#include "rteb/core/cpu_dispatch.hpp"
 
 namespace rteb {
 namespace voronoi_internal {
@@ -28,17 +23,8 @@ inline bool& ForcePortableKernels() {
   return force;
 }
 
-#if RTEB_VORONOI_X86_DISPATCH
-/// True when the AVX2 loops are to be used: the CPU has AVX2 (checked once) and the portable ones
-/// are not forced.
-inline bool HasAvx2() {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has && !ForcePortableKernels();
-}
-#endif
+/// True when the AVX2 loops are to be used: the CPU has AVX2 and the portable ones are not forced.
+inline bool HasAvx2() { return CpuHasAvx2() && !ForcePortableKernels(); }
 
 /// Coordinates of a site cell in unpadded grid coordinates (-1 and width/height are the ring).
 struct Label {
