@@ -108,6 +108,9 @@ struct Ray {
   double curvature = 0.0;
   int direction = 1;
   double sweep = 1.0;
+  // 1 / sweep rounded down by an ulp, so that d * inv_sweep never exceeds d / sweep: the skips
+  // multiply instead of dividing (a division sat on the trace's chain from one check to the next).
+  double inv_sweep = 1.0;
   std::vector<int> primitives;   // ascending length
   std::vector<int> end_sample;   // per primitive, the sample at its end
   std::vector<RaySample> samples;
@@ -222,6 +225,7 @@ struct HybridAStar::Impl {
     rays_step = step;
     for (Ray& r : rays) {
       r.sweep = checker->SweepFactor(r.curvature);
+      r.inv_sweep = std::nextafter(1.0 / r.sweep, 0.0);
       const double longest = std::abs(primitives[static_cast<std::size_t>(r.primitives.back())].arc_length_m);
       const int n = std::max(1, static_cast<int>(std::ceil(longest * r.sweep / step - 1e-9)));
       std::vector<double> s;
@@ -300,7 +304,7 @@ struct HybridAStar::Impl {
       return static_cast<int>(base - ray.sample_s.data()) + 1;
     };
     {
-      const int j = skip(0, certified_m / ray.sweep);
+      const int j = skip(0, certified_m * ray.inv_sweep);
       certify(j);
       i = j;
     }
@@ -312,7 +316,7 @@ struct HybridAStar::Impl {
       if (!(d >= 0.0)) return i;  // may collide (a NaN answer too)
       base_s = q.s;
       base_d = d;
-      const int j = skip(i + 1, q.s + d / ray.sweep);
+      const int j = skip(i + 1, q.s + d * ray.inv_sweep);
       certify(j);
       i = j;
     }
