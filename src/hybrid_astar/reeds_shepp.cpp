@@ -26,70 +26,18 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The goal as one formula sees it, (x, y, phi), with the centres of the goal's turning circles
 // relative to the start's left one, where every formula starts: the left circle's centre
-// (lx, ly) = (x - sin phi, y - 1 + cos phi) at distance lr, the right one's
-// (rx, ry) = (x + sin phi, y - 1 - cos phi) at distance rr. ForEachWord computes them once per
-// symmetric variant instead of in every formula (a time flip mirrors both centres in x, which
-// keeps their distances). The terms that cost an atan2 or a square root are computed when a
-// formula first asks for them (most formulas are ruled out by their lower bounds first):
-// ltheta = atan2(ly, lx); for lr >= 2, ls = sqrt(lr^2 - 4) and l_angle = atan2(ls, -2)
-// (formula 8.9); for rr^2 >= 4, rs = sqrt(rr^2 - 4) (8.2, 8.11) and r_angle = atan2(2, rs) (8.2);
-// for rr >= 2, r_normal = atan2(rx, -ry), the direction of (-ry, rx) (8.10). The terms of the
-// distances alone are the unflipped variant's (`base`), and a flip's r_normal is the negative of
-// its base's (atan2 is odd in its first argument). NaN where undefined.
-class Frame {
- public:
-  double phi = 0.0;
-  double lx = 0.0, ly = 0.0, lr = 0.0;
-  double rx = 0.0, ry = 0.0, rr = 0.0;
-
-  // The variant itself, or the unflipped one whose distance terms it shares (flip sets negate).
-  void SetBase(Frame* base, bool flipped) {
-    base_ = base;
-    flipped_ = flipped;
-  }
-  double LTheta() {
-    if (std::isnan(ltheta_)) ltheta_ = std::atan2(ly, lx);
-    return ltheta_;
-  }
-  double Ls() { return base_->LTerms(), base_->ls_; }
-  double LAngle() { return base_->LTerms(), base_->l_angle_; }
-  double Rs() {
-    Frame& b = *base_;
-    if (!b.rs_done_) {
-      b.rs_done_ = true;
-      if (b.rr * b.rr >= 4.0) b.rs_ = std::sqrt(b.rr * b.rr - 4.0);
-    }
-    return b.rs_;
-  }
-  double RAngle() {
-    Frame& b = *base_;
-    if (std::isnan(b.r_angle_)) b.r_angle_ = std::atan2(2.0, Rs());
-    return b.r_angle_;
-  }
-  double RNormal() {
-    Frame& b = *base_;
-    if (!b.r_normal_done_) {
-      b.r_normal_done_ = true;
-      if (b.rr >= 2.0) b.r_normal_ = std::atan2(b.rx, -b.ry);
-    }
-    return flipped_ ? -b.r_normal_ : b.r_normal_;
-  }
-
- private:
-  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-  void LTerms() {
-    if (l_done_) return;
-    l_done_ = true;
-    if (lr >= 2.0) {
-      ls_ = std::sqrt(lr * lr - 4.0);
-      l_angle_ = std::atan2(ls_, -2.0);
-    }
-  }
-  Frame* base_ = this;
-  bool flipped_ = false;
-  double ltheta_ = kUnset;
-  bool l_done_ = false, rs_done_ = false, r_normal_done_ = false;
-  double ls_ = kUnset, l_angle_ = kUnset, rs_ = kUnset, r_angle_ = kUnset, r_normal_ = kUnset;
+// (lx, ly) = (x - sin phi, y - 1 + cos phi) in polar form (lr, ltheta), the right one's
+// (rx, ry) = (x + sin phi, y - 1 - cos phi) with its distance rr. ForEachWord computes them once
+// per symmetric variant instead of in every formula (a time flip mirrors both centres in x,
+// which keeps their distances), and with them the terms that depend on the distances alone:
+// for lr >= 2, ls = sqrt(lr^2 - 4) and l_angle = atan2(ls, -2) (formula 8.9); for rr^2 >= 4,
+// rs = sqrt(rr^2 - 4) (8.2, 8.11) and r_angle = atan2(2, rs) (8.2); for rr >= 2,
+// r_normal = atan2(rx, -ry), the direction of (-ry, rx) (8.10), whose flip is its negative
+// (atan2 is odd in its first argument). NaN where unused.
+struct Frame {
+  double phi;
+  double lx, ly, lr, ltheta, ls, l_angle;
+  double rx, ry, rr, rs, r_angle, r_normal;
 };
 
 // A word with unit turning radius: letters and signed lengths (radians for arcs).
@@ -99,19 +47,9 @@ struct UnitWord {
   void Push(Type type, double length) { seg[static_cast<std::size_t>(n++)] = {type, length}; }
 };
 
-// Each formula first compares a lower bound on its word's length with `limit`, the shortest
-// length found so far, and gives up when the word cannot be shorter: the bound is |the straight
-// or fixed parts| + |wrap(the heading change the free arcs must make)| (two arcs whose signed
-// lengths sum, or differ, to that change modulo 2 pi are together at least that long), less
-// kBoundSlack for the rounding of the word's own terms (~1e-15). A word that is not tried is then
-// no shorter than the one found, so the shortest word found is the same, bit for bit.
-constexpr double kBoundSlack = 1e-9;
-bool CannotBeat(double bound, double limit) { return bound - kBoundSlack >= limit; }
-
 // ---- Formula 8.1: L+ S+ L+ ----
-bool LpSpLp(Frame& f, double limit, UnitWord* w) {
-  if (CannotBeat(f.lr + std::abs(WrapAngle(f.phi)), limit)) return false;  // t + v = phi
-  const double u = f.lr, t = f.LTheta();
+bool LpSpLp(const Frame& f, UnitWord* w) {
+  const double u = f.lr, t = f.ltheta;
   if (t < -kEps) return false;
   const double v = WrapAngle(f.phi - t);
   if (v < -kEps) return false;
@@ -122,13 +60,12 @@ bool LpSpLp(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.2: L+ S+ R+ ----
-bool LpSpRp(Frame& f, double limit, UnitWord* w) {
+bool LpSpRp(const Frame& f, UnitWord* w) {
   const double r1sq = f.rr * f.rr;
   if (r1sq < 4.0) return false;
-  const double u = f.Rs();
-  if (CannotBeat(u + std::abs(WrapAngle(f.phi)), limit)) return false;  // t - v = phi
-  const double t1 = std::atan2(f.ry, f.rx);  // (only here, and after the tests that need only rr)
-  const double t = WrapAngle(t1 + f.RAngle());
+  const double t1 = std::atan2(f.ry, f.rx);  // (only here, and after the test that needs only rr)
+  const double u = f.rs;
+  const double t = WrapAngle(t1 + f.r_angle);
   const double v = WrapAngle(t - f.phi);
   if (t < -kEps || v < -kEps) return false;
   w->Push(Type::kLeft, t);
@@ -138,11 +75,10 @@ bool LpSpRp(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.3: L+ R- L (C|C|C and C|CC, the sign of the last arc free) ----
-bool LpRmL(Frame& f, double limit, UnitWord* w) {
+bool LpRmL(const Frame& f, UnitWord* w) {
   if (f.lr > 4.0) return false;
   const double u = -2.0 * std::asin(0.25 * f.lr);
-  if (CannotBeat(std::abs(u) + std::abs(WrapAngle(f.phi + u)), limit)) return false;  // t + v = phi + u
-  const double t = WrapAngle(f.LTheta() + 0.5 * u + kPi);
+  const double t = WrapAngle(f.ltheta + 0.5 * u + kPi);
   const double v = WrapAngle(f.phi - t + u);
   if (t < -kEps || u > kEps) return false;
   w->Push(Type::kLeft, t);
@@ -163,11 +99,10 @@ void TauOmega(double u, double v, double xi, double eta, double phi, double* tau
 }
 
 // ---- Formula 8.7: L+ R+u L-u R- (CCu|CuC) ----
-bool LpRupLumRm(Frame& f, double limit, UnitWord* w) {
+bool LpRupLumRm(const Frame& f, UnitWord* w) {
   const double rho = 0.25 * (2.0 + f.rr);
   if (rho > 1.0) return false;
   const double u = std::acos(rho);
-  if (CannotBeat(2.0 * std::abs(u) + std::abs(WrapAngle(2.0 * u + f.phi)), limit)) return false;  // t - v = 2u + phi
   double t, v;
   TauOmega(u, -u, f.rx, f.ry, f.phi, &t, &v);
   if (t < -kEps || v > kEps) return false;
@@ -179,12 +114,11 @@ bool LpRupLumRm(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.8: L+ R-u L-u R+ (C|CuCu|C) ----
-bool LpRumLumRp(Frame& f, double limit, UnitWord* w) {
+bool LpRumLumRp(const Frame& f, UnitWord* w) {
   const double rho = (20.0 - f.rx * f.rx - f.ry * f.ry) / 16.0;
   if (rho < 0.0 || rho > 1.0) return false;
   const double u = -std::acos(rho);
   if (u < -kHalfPi) return false;
-  if (CannotBeat(2.0 * std::abs(u) + std::abs(WrapAngle(f.phi)), limit)) return false;  // t - v = phi
   double t, v;
   TauOmega(u, u, f.rx, f.ry, f.phi, &t, &v);
   if (t < -kEps || v < -kEps) return false;
@@ -196,12 +130,11 @@ bool LpRumLumRp(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.9: L+ R-pi/2 S- L- (C|C pi/2 S C) ----
-bool LpRmSmLm(Frame& f, double limit, UnitWord* w) {
+bool LpRmSmLm(const Frame& f, UnitWord* w) {
   const double rho = f.lr;
   if (rho < 2.0) return false;
-  const double u = 2.0 - f.Ls();
-  if (CannotBeat(kHalfPi + std::abs(u) + std::abs(WrapAngle(f.phi - kHalfPi)), limit)) return false;  // t + v = phi - pi/2
-  const double t = WrapAngle(f.LTheta() + f.LAngle());
+  const double u = 2.0 - f.ls;
+  const double t = WrapAngle(f.ltheta + f.l_angle);
   const double v = WrapAngle(f.phi - kHalfPi - t);
   if (t < -kEps || u > kEps || v > kEps) return false;
   w->Push(Type::kLeft, t);
@@ -212,12 +145,11 @@ bool LpRmSmLm(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.10: L+ R-pi/2 S- R- (C|C pi/2 S C) ----
-bool LpRmSmRm(Frame& f, double limit, UnitWord* w) {
+bool LpRmSmRm(const Frame& f, UnitWord* w) {
   const double rho = f.rr;
   if (rho < 2.0) return false;
+  const double t = f.r_normal;
   const double u = 2.0 - rho;
-  if (CannotBeat(kHalfPi + std::abs(u) + std::abs(WrapAngle(f.phi - kHalfPi)), limit)) return false;  // t - v = phi - pi/2
-  const double t = f.RNormal();
   const double v = WrapAngle(t + kHalfPi - f.phi);
   if (t < -kEps || u > kEps || v > kEps) return false;
   w->Push(Type::kLeft, t);
@@ -228,13 +160,12 @@ bool LpRmSmRm(Frame& f, double limit, UnitWord* w) {
 }
 
 // ---- Formula 8.11: L+ R-pi/2 S- L-pi/2 R+ (C|C pi/2 S C pi/2|C) ----
-bool LpRmSLmRp(Frame& f, double limit, UnitWord* w) {
+bool LpRmSLmRp(const Frame& f, UnitWord* w) {
   const double xi = f.rx, eta = f.ry;
   const double rho = f.rr;
   if (rho < 2.0) return false;
-  const double u = 4.0 - f.Rs();
+  const double u = 4.0 - f.rs;
   if (u > kEps) return false;
-  if (CannotBeat(kPi + std::abs(u) + std::abs(WrapAngle(f.phi)), limit)) return false;  // t - v = phi
   const double t = WrapAngle(std::atan2((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta));
   const double v = WrapAngle(t - f.phi);
   if (t < -kEps || v < -kEps) return false;
@@ -246,7 +177,7 @@ bool LpRmSLmRp(Frame& f, double limit, UnitWord* w) {
   return true;
 }
 
-using Formula = bool (*)(Frame&, double, UnitWord*);
+using Formula = bool (*)(const Frame&, UnitWord*);
 
 struct FormulaEntry {
   Formula formula;
@@ -270,10 +201,9 @@ Type Mirror(Type t) {
   return t;
 }
 
-// Calls `visit(const UnitWord&)` for every solvable (formula, symmetry) combination that could
-// be shorter than `limit()` (+infinity: every one), in a fixed order.
-template <typename Limit, typename Visitor>
-void ForEachWord(double x, double y, double phi, Limit&& limit, Visitor&& visit) {
+// Calls `visit(const UnitWord&)` for every solvable (formula, symmetry) combination.
+template <typename Visitor>
+void ForEachWord(double x, double y, double phi, Visitor&& visit) {
   const double sp = std::sin(phi), cp = std::cos(phi);
   const double xb = x * cp + y * sp, yb = x * sp - y * cp;
   // frames[backwards][flip][reflect]: the variant (qx, qy, qphi) = (+-bx, +-by, +-phi), whose
@@ -292,14 +222,27 @@ void ForEachWord(double x, double y, double phi, Limit&& limit, Visitor&& visit)
       f.ry = qy - 1.0 - cp;
       f.lr = std::hypot(f.lx, f.ly);
       f.rr = std::hypot(f.rx, f.ry);
+      f.ltheta = std::atan2(f.ly, f.lx);
+      f.ls = f.l_angle = f.rs = f.r_angle = f.r_normal = kNaN;
+      if (f.lr >= 2.0) {
+        f.ls = std::sqrt(f.lr * f.lr - 4.0);
+        f.l_angle = std::atan2(f.ls, -2.0);
+      }
+      if (f.rr * f.rr >= 4.0) {
+        f.rs = std::sqrt(f.rr * f.rr - 4.0);
+        if (!backwards) f.r_angle = std::atan2(2.0, f.rs);  // (8.2 has no backwards variant)
+      }
+      if (f.rr >= 2.0) f.r_normal = std::atan2(f.rx, -f.ry);
       // The time flip negates qx and sin qphi, hence lx and rx (exactly) and qphi; hypot ignores
-      // signs, so the distances and the terms of the distances stay.
+      // signs, so the distances and the terms of the distances stay, and atan2 is odd in its
+      // first argument.
       Frame& flipped = frames[backwards][1][reflect];
       flipped = f;
       flipped.phi = -f.phi;
       flipped.lx = -f.lx;
       flipped.rx = -f.rx;
-      flipped.SetBase(&f, true);
+      flipped.ltheta = std::atan2(flipped.ly, flipped.lx);
+      flipped.r_normal = -f.r_normal;
     }
   }
   for (const FormulaEntry& entry : kFormulas) {
@@ -307,7 +250,7 @@ void ForEachWord(double x, double y, double phi, Limit&& limit, Visitor&& visit)
       for (int flip = 0; flip < 2; ++flip) {
         for (int reflect = 0; reflect < 2; ++reflect) {
           UnitWord w;
-          if (!entry.formula(frames[backwards][flip][reflect], limit(), &w)) continue;
+          if (!entry.formula(frames[backwards][flip][reflect], &w)) continue;
           for (int i = 0; i < w.n; ++i) {
             auto& s = w.seg[static_cast<std::size_t>(i)];
             if (flip) s.length_m = -s.length_m;
@@ -406,7 +349,7 @@ ReedsSheppPath ReedsShepp::Shortest(const Pose2& from, const Pose2& to) const {
   Normalise(from, to, radius_, &x, &y, &phi);
   UnitWord best;
   double best_len = std::numeric_limits<double>::infinity();
-  ForEachWord(x, y, phi, [&best_len] { return best_len; }, [&](const UnitWord& w) {
+  ForEachWord(x, y, phi, [&](const UnitWord& w) {
     const double len = UnitLength(w);
     if (len < best_len) {
       best_len = len;
@@ -421,8 +364,7 @@ double ReedsShepp::Distance(const Pose2& from, const Pose2& to) const {
   double x, y, phi;
   Normalise(from, to, radius_, &x, &y, &phi);
   double best_len = std::numeric_limits<double>::infinity();
-  ForEachWord(x, y, phi, [&best_len] { return best_len; },
-              [&](const UnitWord& w) { best_len = std::min(best_len, UnitLength(w)); });
+  ForEachWord(x, y, phi, [&](const UnitWord& w) { best_len = std::min(best_len, UnitLength(w)); });
   return best_len * radius_;
 }
 
@@ -431,8 +373,7 @@ std::vector<ReedsSheppPath> ReedsShepp::AllPaths(const Pose2& from, const Pose2&
   if (!from.IsFinite() || !to.IsFinite()) return paths;
   double x, y, phi;
   Normalise(from, to, radius_, &x, &y, &phi);
-  ForEachWord(x, y, phi, [] { return std::numeric_limits<double>::infinity(); },
-              [&](const UnitWord& w) { paths.push_back(ToPath(w, radius_)); });
+  ForEachWord(x, y, phi, [&](const UnitWord& w) { paths.push_back(ToPath(w, radius_)); });
   return paths;
 }
 

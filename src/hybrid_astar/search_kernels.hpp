@@ -34,9 +34,8 @@ struct ChildKernelArrays {
 /// compilation.
 void ComputeChildren(const ChildKernelInput& in, std::size_t count, const ChildKernelArrays& a);
 
-/// Test hook: when set, the portable loops run even where AVX2 is available — this kernel's and
-/// CircleFootprintChecker's covering-circle loop (collision_checker.cpp). Not thread-safe; set
-/// it only while no search runs.
+/// Test hook: when set, the portable loops run even where AVX2 is available. Not thread-safe;
+/// set it only while no search runs.
 bool& ForcePortableSearchKernels();
 
 }  // namespace hybrid_astar_detail

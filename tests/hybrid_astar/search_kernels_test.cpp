@@ -12,9 +12,6 @@
 #include <gtest/gtest.h>
 
 #include "rteb/core/angle.hpp"
-#include "rteb/core/occupancy_grid.hpp"
-#include "rteb/core/pose2.hpp"
-#include "rteb/hybrid_astar/collision_checker.hpp"
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "search_kernels.hpp"
@@ -176,49 +173,6 @@ TEST(ChildKernel, WholeSearchesAgreeInBothBuilds) {
     EXPECT_EQ(b.statistics.expansions, a.statistics.expansions) << name;
     EXPECT_EQ(b.statistics.nodes_generated, a.statistics.nodes_generated) << name;
   }
-}
-
-// The checker's covering-circle loop: where the CPU has AVX2 it runs four circles at a time,
-// and it must decide every pose as the portable loop does, with the same clearance when free.
-// Random boxes on maps with a turned, shifted origin; poses all over the map and past its border;
-// vehicles with 1 to 7 circles (so the padding of the last vector is used).
-TEST(CoveringCircles, BothBuildsDecideAlikeAndAgreeOnFreePoses) {
-  std::mt19937 rng(7);
-  int free_poses = 0, blocked_poses = 0;
-  for (const testing::Vehicle& vehicle : {testing::Hunter2Vehicle(), testing::SmallRobot(), testing::LargeCar()}) {
-    for (int m = 0; m < 3; ++m) {
-      OccupancyGrid grid(200, 150, 0.1, Pose2(-3.0 + m, 2.0, 0.4 * m - 0.3));
-      std::uniform_int_distribution<int> cx(0, 199), cy(0, 149), side(1, 15);
-      for (int b = 0; b < 25; ++b) {
-        const int x0 = cx(rng), y0 = cy(rng), w = side(rng), h = side(rng);
-        for (int x = x0; x < std::min(200, x0 + w); ++x)
-          for (int y = y0; y < std::min(150, y0 + h); ++y) grid.Set(x, y, CellState::kOccupied);
-      }
-      DistanceMap map;
-      ASSERT_TRUE(map.Build(grid).ok());
-      const CircleFootprintChecker checker(map, vehicle.footprint, CircleFootprintChecker::Options());
-      std::uniform_real_distribution<double> u(-2.0, 22.0), v(-2.0, 17.0), heading(-kPi, kPi);
-      for (int i = 0; i < 4000; ++i) {
-        const Pose2 pose = grid.origin() * Pose2(u(rng), v(rng), heading(rng));
-        const double c = std::cos(pose.theta()), sn = std::sin(pose.theta());
-        const double vector = checker.FreeDistance(pose.x(), pose.y(), c, sn);
-        double portable;
-        {
-          ForcePortable force;
-          portable = checker.FreeDistance(pose.x(), pose.y(), c, sn);
-        }
-        ASSERT_EQ(vector >= 0.0, portable >= 0.0) << vehicle.name << " " << pose;
-        if (portable >= 0.0) {
-          ++free_poses;
-          EXPECT_TRUE(SameBits(vector, portable)) << vehicle.name << " " << pose << ": " << vector << " vs " << portable;
-        } else {
-          ++blocked_poses;
-        }
-      }
-    }
-  }
-  EXPECT_GT(free_poses, 3000);
-  EXPECT_GT(blocked_poses, 3000);
 }
 
 }  // namespace

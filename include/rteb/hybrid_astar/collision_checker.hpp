@@ -134,7 +134,6 @@ class RTEB_HYBRID_ASTAR_EXPORT CircleFootprintChecker final : public CollisionCh
   Footprint footprint_;
   Options options_;
   std::vector<Circle> circles_;
-  std::vector<double> circle_x_, circle_r_;  // the circles' centres (x) and radii, padded to fours
   Circle bounding_;
   double inscribed_radius_m_ = 0.0;
 };

@@ -252,18 +252,6 @@ class RTEB_VORONOI_EXPORT DistanceMap {
                  static_cast<std::size_t>(static_cast<int>(gx) + 1)];
   }
 
-  /// The table behind ObstacleDistanceOnMapFrame, for callers that look up several points at
-  /// once (e.g. with vector gathers): the map-frame point (u_m, v_m) on the map reads
-  /// data[(int(v_m * inv_resolution) + 1) * stride + int(u_m * inv_resolution) + 1] (the table
-  /// has a one-cell padding ring, so a point on the far border is still inside it). d_obs in
-  /// metres as float; data is null before Build. Valid until the next Build or Update.
-  struct DistanceTable {
-    const float* data = nullptr;
-    int stride = 0;
-    double inv_resolution = 1.0;
-  };
-  DistanceTable ObstacleDistanceTable() const { return {dist_, stride_, inv_resolution_}; }
-
   /// d_obs in metres as a continuous field of world coordinates (frame_id()): bicubic
   /// (Catmull-Rom) interpolation of the cell-centre values, C1, with its exact gradient.
   /// Values are capped at a finite ceiling (max_distance_m, or the grid's diagonal when that is
