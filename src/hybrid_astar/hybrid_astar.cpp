@@ -505,8 +505,11 @@ struct HybridAStar::Impl {
   void Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* result);
 
   bool InGoalTolerance(const Node& n) const {
-    return std::hypot(n.x - goal.x(), n.y - goal.y()) <= options.goal_position_tolerance_m &&
-           std::abs(AngleDiff(n.theta, goal.theta())) <= options.goal_heading_tolerance_rad;
+    const double dx = n.x - goal.x(), dy = n.y - goal.y(), tolerance = options.goal_position_tolerance_m;
+    // Almost every node is far from the goal: the squared distance says so without the library's
+    // hypot, with a margin far above its rounding, and the exact test decides the rest.
+    if (dx * dx + dy * dy > 1.000001 * tolerance * tolerance) return false;
+    return std::hypot(dx, dy) <= tolerance && std::abs(AngleDiff(n.theta, goal.theta())) <= options.goal_heading_tolerance_rad;
   }
 
   // Cost of a Reeds–Shepp shot under the paper's cost, following a node with steering phi_t.
