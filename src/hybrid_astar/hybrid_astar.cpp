@@ -428,9 +428,7 @@ struct HybridAStar::Impl {
   BinRecord* SlotRecord(std::size_t k) {
     const double slot = children.slot[k];
     if (slot >= 0.0) return bins.AtSlot(static_cast<std::size_t>(slot));
-    const Bin b = BinOf(children.x[k], children.y[k], children.theta[k]);
-    bool inserted;
-    return bins.FindOrInsert(b.ix, b.iy, b.it, &inserted);
+    return GetBin(children.x[k], children.y[k], children.theta[k]);
   }
   // A pose's bin, put in use (g = +infinity, node = -1) when it was not.
   BinRecord* GetBin(double x, double y, double theta) {

@@ -11,7 +11,6 @@
 #error "search_kernels.cpp must not be compiled with -ffast-math (CMakeLists.txt adds -fno-fast-math)"
 #endif
 
-
 namespace rteb {
 namespace hybrid_astar_detail {
 namespace {
@@ -28,11 +27,11 @@ RTEB_ALWAYS_INLINE double FloorOfSmall(double v) {
 // One loop over the children; the selects are written as selects between computed values, so
 // that nothing in the loop branches.
 RTEB_ALWAYS_INLINE void ChildrenBody(const ChildKernelInput& in, std::size_t count,
-                                           const double* __restrict dx, const double* __restrict dy,
-                                           const double* __restrict dtheta, const double* __restrict base,
-                                           const double* __restrict steering, const double* __restrict forward,
-                                           double* __restrict x, double* __restrict y, double* __restrict theta,
-                                           double* __restrict g, double* __restrict slot) {
+                                     const double* __restrict dx, const double* __restrict dy,
+                                     const double* __restrict dtheta, const double* __restrict base,
+                                     const double* __restrict steering, const double* __restrict forward,
+                                     double* __restrict x, double* __restrict y, double* __restrict theta,
+                                     double* __restrict g, double* __restrict slot) {
   const double px = in.x, py = in.y, ptheta = in.theta, pg = in.g, psteer = in.steering;
   const double c = in.cos_theta, s = in.sin_theta, w = in.steering_change_weight;
   const double to_forward = in.to_forward, to_backward = in.to_backward;

@@ -16,8 +16,8 @@ namespace {
 // are simple enough for the compiler to vectorise in both.
 
 RTEB_ALWAYS_INLINE void MarkObstacleRowBody(const CellState* __restrict cells, bool unknown_is_site,
-                                             std::uint8_t* __restrict flags, const std::int32_t* __restrict prev,
-                                             std::int32_t* __restrict out, int w, int y) {
+                                            std::uint8_t* __restrict flags, const std::int32_t* __restrict prev,
+                                            std::int32_t* __restrict out, int w, int y) {
   const auto* c = reinterpret_cast<const std::uint8_t*>(cells);
   const std::uint8_t occupied = static_cast<std::uint8_t>(CellState::kOccupied);
   // The unknown state blocks only when the policy says so; otherwise compare with a value no
@@ -31,8 +31,8 @@ RTEB_ALWAYS_INLINE void MarkObstacleRowBody(const CellState* __restrict cells, b
 }
 
 RTEB_ALWAYS_INLINE void CombineColumnRowBody(const std::int32_t* __restrict stored, std::int32_t* __restrict running,
-                                              const std::uint8_t* __restrict flags, int w, int y,
-                                              std::int32_t* __restrict nearest) {
+                                             const std::uint8_t* __restrict flags, int w, int y,
+                                             std::int32_t* __restrict nearest) {
   for (int x = 0; x < w; ++x) {
     const std::int32_t a = stored[x];
     const std::int32_t b = running[x];
@@ -50,9 +50,9 @@ RTEB_ALWAYS_INLINE void CombineColumnRowBody(const std::int32_t* __restrict stor
 // and a cell is never closer to another site than to its own — and for the other lanes the
 // wrapped values are discarded.
 RTEB_ALWAYS_INLINE void VoronoiEdgesBody(const std::int32_t* __restrict sq_c, const Label* __restrict lab_c,
-                                          const std::int32_t* __restrict sq_n, const Label* __restrict lab_n,
-                                          int count, int x0, int yc, int dx, int dy, std::uint8_t* __restrict mark_c,
-                                          std::uint8_t* __restrict mark_n) {
+                                         const std::int32_t* __restrict sq_n, const Label* __restrict lab_n,
+                                         int count, int x0, int yc, int dx, int dy, std::uint8_t* __restrict mark_c,
+                                         std::uint8_t* __restrict mark_n) {
   for (int i = 0; i < count; ++i) {
     const std::int32_t a = sq_c[i];
     const std::int32_t b = sq_n[i];
@@ -80,8 +80,8 @@ RTEB_ALWAYS_INLINE void OrMarksBody(std::uint8_t* __restrict mark, const std::ui
 }
 
 RTEB_ALWAYS_INLINE void VoronoiSitesRowBody(const std::uint8_t* __restrict mark, std::uint8_t* __restrict flags,
-                                             const std::int32_t* __restrict below, std::int32_t* __restrict col, int w,
-                                             int y) {
+                                            const std::int32_t* __restrict below, std::int32_t* __restrict col, int w,
+                                            int y) {
   if (below != nullptr) {
     for (int x = 0; x < w; ++x) {
       flags[x] = mark[x] != 0 ? kSite : 0;

@@ -147,7 +147,6 @@ TEST(ShotBound, HugeMapsGetCoarserCells) {
 TEST(ShotBound, SearchesAreTheSameWithAndWithoutIt) {
   // (Also on a map whose origin is shifted and rotated.)
   Scenario moved = FarOpening();
-  moved.name = "far_opening";
   {
     const Pose2 to(-37.5, 12.25, 0.6);
     moved.grid = OccupancyGrid(moved.grid.width(), moved.grid.height(), moved.grid.resolution(), to);
