@@ -1,6 +1,7 @@
 // The hybrid A* shot bound (a private header of rteb::hybrid_astar): no Reeds–Shepp path from a
 // free pose to the goal that is collision-free at every sample is as short as the bound, the
-// bound rules out many of the blocked ones, and searches are the same with and without it.
+// bound rules out many of the blocked ones, and searches are the same with and without it. Also
+// the 2-D cost-to-go of the same header on huge maps.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -142,6 +143,26 @@ TEST(ShotBound, HugeMapsGetCoarserCells) {
   EXPECT_LT(lower, straight);
   EXPECT_GT(lower, 0.5 * straight);
   EXPECT_LT(bound.Lower(1000.0, 1000.0), 0.0);
+}
+
+TEST(ObstacleHeuristic, HugeMapsGetCoarserCells) {
+  // The 2-D cost-to-go of kAdmissible and kObstacleAware over the same 200 km x 200 km: capped
+  // at 4 M cells as well (without the cap, 1.6e11 cells), and still a lower bound of the
+  // distance through the open space, if a weaker one.
+  MapBounds b;
+  b.width_m = b.height_m = 2e5;
+  b.resolution_m = 0.1;
+  const UniformClearance field(100.0);
+  const CircleFootprintChecker checker(field, b, 0.0, testing::LargeCar().footprint, CircleFootprintChecker::Options());
+  ObstacleHeuristic heuristic;
+  heuristic.Build(checker, b, 0.5, Pose2(1000.0, 1000.0, 0.0));
+  const double straight = std::hypot(4000.0, 4000.0), lower = heuristic.Lookup(5000.0, 5000.0);
+  EXPECT_LE(lower, straight);
+  EXPECT_GT(lower, 0.5 * straight);
+  // The cells are coarse indeed: a point 14 m from the goal shares its cell (0.5 m cells would
+  // put it 20 diagonal steps away).
+  EXPECT_EQ(heuristic.Distance(1010.0, 1010.0), 0.0);
+  EXPECT_TRUE(std::isfinite(heuristic.Distance(5000.0, 5000.0)));
 }
 
 TEST(ShotBound, SearchesAreTheSameWithAndWithoutIt) {
