@@ -171,6 +171,10 @@ struct HybridAStar::Impl {
   Pose2 start;
   Pose2 goal;
   bool resumable = false;
+  // The checker may answer differently from when some of the nodes were traced (a Resume with a
+  // changed revision): a path found is re-checked before it is returned.
+  bool map_changed = false;
+  std::vector<std::int8_t> subtree_state;  // StaleSubtree's scratch
   bool start_shot_tried = false;  // a failed shot from the start, tried before the 2-D field
   // Lower bounds on the shots' lengths (obstacle_heuristic.hpp), built within a search once
   // kShotsBeforeBound shots have failed; forgotten by every Plan and Resume (the map may change).
@@ -508,6 +512,64 @@ struct HybridAStar::Impl {
     return free;
   }
 
+  // After a map change: the first node on the chain from the start to `last` whose motion from
+  // its parent collides now, or -1 when the whole chain is free on the current map.
+  int FirstStaleOnChain(int last, double step) {
+    chain.clear();
+    for (int n = last; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
+    for (std::size_t k = chain.size() - 1; k-- > 0;) {
+      const Node& parent = nodes[static_cast<std::size_t>(chain[k + 1])];
+      const Node& child = nodes[static_cast<std::size_t>(chain[k])];
+      const MotionPrimitive& p = primitives[static_cast<std::size_t>(child.primitive)];
+      if (!TraceArc(Pose2(parent.x, parent.y, parent.theta), p.curvature_per_m, p.arc_length_m, step)) return chain[k];
+    }
+    return -1;
+  }
+
+  // After a map change, a way to the goal through node `last` counts only once every motion on
+  // it is checked on the current map; otherwise its first colliding node and all grown from it
+  // leave the search, and this returns false.
+  bool ChainStillFree(int last, double step) {
+    const int first_stale = FirstStaleOnChain(last, step);
+    if (first_stale < 0) return true;
+    StaleSubtree(first_stale);
+    ++totals.stale_paths_dropped;
+    return false;
+  }
+
+  // Takes node `root` and every node grown from it out of the search: each is marked stale
+  // (skipped when the open list hands it out) and the bin it holds is free again, so that a
+  // motion that avoids the new obstacle can take it. Returns how many nodes went.
+  int StaleSubtree(int root) {
+    constexpr std::int8_t kUnknown = 0, kKept = 1, kStale = 2;
+    subtree_state.assign(nodes.size(), kUnknown);
+    subtree_state[static_cast<std::size_t>(root)] = kStale;
+    int count = 0;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      // Up to the first node whose fate is known (or past the start), then that fate all the way
+      // down: every node is walked over once. (Parents are expanded nodes, never updated, so the
+      // chains have no cycles.)
+      int top = static_cast<int>(i);
+      while (top >= 0 && subtree_state[static_cast<std::size_t>(top)] == kUnknown)
+        top = nodes[static_cast<std::size_t>(top)].parent;
+      const std::int8_t fate = top < 0 ? kKept : subtree_state[static_cast<std::size_t>(top)];
+      for (int n = static_cast<int>(i); n != top; n = nodes[static_cast<std::size_t>(n)].parent)
+        subtree_state[static_cast<std::size_t>(n)] = fate;
+    }
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      Node& n = nodes[i];
+      if (subtree_state[i] != kStale || n.stale) continue;
+      n.stale = true;
+      ++count;
+      BinRecord* bin = GetBin(n.x, n.y, n.theta);
+      if (bin->node == static_cast<std::int32_t>(i)) {
+        bin->g = std::numeric_limits<double>::infinity();
+        bin->node = -1;
+      }
+    }
+    return count;
+  }
+
   // Expands nodes until the goal, an empty open list or this call's budget; fills `result`.
   void Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* result);
 
@@ -635,6 +697,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     return fail(HybridAStarStatus::kInvalidInput, "the collision checker's map bounds are empty or not finite");
   s.checker = &checker;
   s.checker_revision = checker.Revision();
+  s.map_changed = false;
   s.start = start;
   s.goal = goal;
   s.checks = 0;
@@ -735,6 +798,23 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
   s.checker_revision = revision;
   s.shot_bound_built = false;
   if (!unchanged) {
+    s.map_changed = true;
+    ++s.checks;
+    if (!(checker.FreeDistance(s.start) >= 0.0)) {
+      HybridAStarResult result;
+      result.status = HybridAStarStatus::kStartInCollision;
+      result.message = "Resume: the vehicle collides at the start pose on the updated map";
+      s.resumable = false;
+      return result;
+    }
+    ++s.checks;
+    if (!(checker.FreeDistance(s.goal) >= 0.0)) {
+      HybridAStarResult result;
+      result.status = HybridAStarStatus::kGoalInCollision;
+      result.message = "Resume: the vehicle collides at the goal pose on the updated map";
+      s.resumable = false;
+      return result;
+    }
     for (Node& n : s.nodes) n.clearance = 0.0;
     s.PrepareRays(std::min(s.options.collision_step_m, 0.5 * bounds.resolution_m));
     s.BuildObstacleField(bounds);
@@ -782,8 +862,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       break;
     }
     Node node = s.nodes[static_cast<std::size_t>(current)];
+    if (node.stale) continue;  // grown through a motion that collides on the updated map
     s.GetBin(node.x, node.y, node.theta)->g = -std::numeric_limits<double>::infinity();  // closed
     if (s.InGoalTolerance(node)) {
+      if (s.map_changed && !s.ChainStillFree(current, step)) continue;
       found = current;
       break;
     }
@@ -793,6 +875,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       if (!tried) {
         ++stats.analytic_shots;
         if (s.ShotIsFree(Pose2(node.x, node.y, node.theta), step, &shot, &node.goal_distance_bound)) {
+          if (s.map_changed && !s.ChainStillFree(current, step)) continue;
           found = current;
           found_by_shot = true;
           break;

@@ -31,6 +31,9 @@ struct Node {
   int parent = -1;        // node index, -1 for the start
   int primitive = -1;     // index into the primitive table, -1 for the start
   std::int8_t direction = 0;  // +1 forward, -1 backward, 0 start
+  // Reached through a motion that collides on a map updated since it was traced (Resume): the
+  // node and everything grown from it are out of the search (its bin is free again).
+  bool stale = false;
 };
 
 /// What the search keeps of one (x, y, theta) bin: the node that holds it and a cost g that

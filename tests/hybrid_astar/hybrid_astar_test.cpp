@@ -626,6 +626,75 @@ TEST(HybridAStarResume, UpdatedMapIsCheckedAgain) {
     EXPECT_FALSE(FootprintCollides(grid, v.footprint, r.path.poses[i].pose)) << "pose " << i << " " << r.path.poses[i].pose;
 }
 
+// A box dropped onto motions the search traced before the update: the way to the goal the
+// resumed search finds first runs through it, so Resume must check it again, drop it and every
+// node grown through the box, and find the way round.
+TEST(HybridAStarResume, PathThroughAnObstacleDroppedOnTracedMotionsIsNotReturned) {
+  OccupancyGrid grid(200, 200, 0.1);
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(grid).ok());
+  const Vehicle v = testing::Hunter2Vehicle();
+  CircleFootprintChecker checker(map, v.footprint, CircleFootprintChecker::Options());
+  HybridAStar::Options o;
+  o.max_expansions = 4;
+  o.analytic_shot_interval = 0;
+  o.goal_position_tolerance_m = 0.5;
+  o.goal_heading_tolerance_rad = 0.3;
+  o.max_planning_time_s = 120.0;
+  o.record_search_tree = true;
+  HybridAStar planner(v.model, o);
+  const Pose2 start(5, 10, 0), goal(15, 10, 0);
+  HybridAStarResult r = planner.Plan(start, goal, checker);
+  ASSERT_EQ(r.status, HybridAStarStatus::kBudgetExhausted);
+  // The greedy search has gone straight for the goal: its tree already reaches past the box
+  // dropped below (x in [9, 10.1] m, y in [8.5, 11.6] m), right behind it.
+  bool crossed = false;
+  for (const SearchTreeEdge& e : r.search_tree) crossed = crossed || (e.to.x() > 10.5 && std::abs(e.to.y() - 10.0) < 1.0);
+  ASSERT_TRUE(crossed) << "the first slice must have traced motions across the box";
+  std::vector<CellIndex> box;
+  for (int y = 85; y <= 115; ++y)
+    for (int x = 90; x <= 100; ++x) {
+      box.push_back({x, y});
+      grid.Set(x, y, CellState::kOccupied);
+    }
+  ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
+  ASSERT_TRUE(map.Update().ok());
+  int calls = 0;
+  while (r.status == HybridAStarStatus::kBudgetExhausted && ++calls < 100000) r = planner.Resume(checker);
+  ASSERT_EQ(r.status, HybridAStarStatus::kFound) << r.BriefReport();
+  EXPECT_GE(r.statistics.stale_paths_dropped, 1);
+  for (std::size_t i = 0; i < r.path.size(); ++i)
+    EXPECT_FALSE(FootprintCollides(grid, v.footprint, r.path.poses[i].pose)) << "pose " << i << " " << r.path.poses[i].pose;
+}
+
+// The start or the goal covered by the update: Resume says so instead of searching on.
+TEST(HybridAStarResume, StartOrGoalCoveredByTheUpdateEndsTheSearch) {
+  for (const bool cover_start : {true, false}) {
+    OccupancyGrid grid(200, 200, 0.1);
+    DistanceMap map;
+    ASSERT_TRUE(map.Build(grid).ok());
+    const Vehicle v = testing::Hunter2Vehicle();
+    CircleFootprintChecker checker(map, v.footprint, CircleFootprintChecker::Options());
+    HybridAStar::Options o;
+    o.max_expansions = 1;
+    o.analytic_shot_interval = 0;
+    HybridAStar planner(v.model, o);
+    const Pose2 start(5, 10, 0), goal(15, 10, 0);
+    ASSERT_EQ(planner.Plan(start, goal, checker).status, HybridAStarStatus::kBudgetExhausted);
+    const Pose2& covered = cover_start ? start : goal;
+    std::vector<CellIndex> box;
+    const int cx = static_cast<int>(covered.x() / 0.1), cy = static_cast<int>(covered.y() / 0.1);
+    for (int y = cy - 2; y <= cy + 2; ++y)
+      for (int x = cx - 2; x <= cx + 2; ++x) box.push_back({x, y});
+    ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
+    ASSERT_TRUE(map.Update().ok());
+    const HybridAStarResult r = planner.Resume(checker);
+    EXPECT_EQ(r.status, cover_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision)
+        << r.BriefReport();
+    EXPECT_FALSE(planner.CanResume());
+  }
+}
+
 // The revision that tells Resume whether it may trust what it measured: it changes with the
 // map's state and with the checker's body, and a checker over a plain field promises nothing.
 TEST(HybridAStarResume, CheckerRevisionFollowsTheMapAndTheBody) {

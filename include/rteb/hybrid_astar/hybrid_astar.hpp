@@ -71,6 +71,10 @@ struct HybridAStarStatistics {
   int analytic_shots_bounded = 0;
   /// Calls of the collision checker.
   long long collision_checks = 0;
+  /// Ways to the goal that Resume found after a map change but dropped, because a motion traced
+  /// on the older map collides on the current one (the search then goes on without the nodes
+  /// grown through it).
+  int stale_paths_dropped = 0;
   /// Wall-clock time of this Plan (including the heuristic's precomputation) or Resume call,
   /// seconds.
   double planning_time_s = 0.0;
