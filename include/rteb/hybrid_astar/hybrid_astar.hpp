@@ -236,11 +236,14 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
   /// goes on exactly as one uninterrupted search. Otherwise — the map updated, or a checker that
   /// promises nothing — every motion traced from here on is checked against it without leaning
   /// on clearances measured before, and the rays' sampling and the kAdmissible / kObstacleAware
-  /// 2-D field are made anew from it; what was traced before (the open nodes' poses and the
-  /// motions to them) is not re-checked, so check the returned path against the current map,
-  /// and bins the old 2-D field ruled out stay ruled out. The
-  /// statistics' expansions, nodes, shots and collision checks count the whole search; the
-  /// planning time this call. Without a search to continue it returns kInvalidInput.
+  /// 2-D field are made anew from it; the start and the goal are checked first
+  /// (kStartInCollision, kGoalInCollision end the search), and a way to the goal is returned
+  /// only once every motion on it, those traced before included, is free on the current map:
+  /// otherwise its first colliding node and every node grown from it leave the search, which
+  /// goes on (the result's statistics.stale_paths_dropped counts these). Bins the old 2-D
+  /// field ruled out stay ruled out. The statistics' expansions, nodes, shots and collision
+  /// checks count the whole search; the planning time this call. Without a search to continue
+  /// it returns kInvalidInput.
   HybridAStarResult Resume(const CollisionChecker& checker, const CancelPredicate& cancel = CancelPredicate());
   /// The start and goal of the last Plan.
   const Pose2& search_start() const;
