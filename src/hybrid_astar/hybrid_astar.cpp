@@ -799,19 +799,13 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
   s.shot_bound_built = false;
   if (!unchanged) {
     s.map_changed = true;
-    ++s.checks;
-    if (!(checker.FreeDistance(s.start) >= 0.0)) {
-      HybridAStarResult result;
-      result.status = HybridAStarStatus::kStartInCollision;
-      result.message = "Resume: the vehicle collides at the start pose on the updated map";
-      s.resumable = false;
-      return result;
-    }
-    ++s.checks;
-    if (!(checker.FreeDistance(s.goal) >= 0.0)) {
-      HybridAStarResult result;
-      result.status = HybridAStarStatus::kGoalInCollision;
-      result.message = "Resume: the vehicle collides at the goal pose on the updated map";
+    for (const bool at_start : {true, false}) {
+      ++s.checks;
+      if (checker.FreeDistance(at_start ? s.start : s.goal) >= 0.0) continue;
+      HybridAStarResult result;  // (a NaN answer counts as a collision too)
+      result.status = at_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision;
+      result.message = std::string("Resume: the vehicle collides at the ") + (at_start ? "start" : "goal") +
+                       " pose on the updated map";
       s.resumable = false;
       return result;
     }

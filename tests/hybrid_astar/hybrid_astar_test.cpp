@@ -593,105 +593,92 @@ TEST(HybridAStarResume, ResumedSearchEqualsOneUninterruptedSearch) {
   }
 }
 
+// The Resume tests' world: 20 m x 20 m, empty until the test drops a box of cells into it
+// (both the grid, for the exact footprint check, and the distance map), the Hunter 2.0 going
+// from (5, 10) to (15, 10) with a goal tolerance and no shots, a search of `budget` expansions
+// a call.
+struct OpenFieldForResume {
+  explicit OpenFieldForResume(int budget, bool record_tree = false)
+      : grid(200, 200, 0.1), vehicle(testing::Hunter2Vehicle()) {
+    EXPECT_TRUE(map.Build(grid).ok());
+    checker = std::make_unique<CircleFootprintChecker>(map, vehicle.footprint, CircleFootprintChecker::Options());
+    HybridAStar::Options o;
+    o.max_expansions = budget;
+    o.analytic_shot_interval = 0;
+    o.goal_position_tolerance_m = 0.5;
+    o.goal_heading_tolerance_rad = 0.3;
+    o.max_planning_time_s = 120.0;
+    o.record_search_tree = record_tree;
+    planner = std::make_unique<HybridAStar>(vehicle.model, o);
+  }
+  HybridAStarResult Plan() { return planner->Plan(start, goal, *checker); }
+  // Occupies cells [x0, x1] x [y0, y1] and updates the distance map.
+  void DropBox(int x0, int x1, int y0, int y1) {
+    std::vector<CellIndex> box;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        box.push_back({x, y});
+        grid.Set(x, y, CellState::kOccupied);
+      }
+    ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
+    ASSERT_TRUE(map.Update().ok());
+  }
+  // Resumes until the search ends; the path must then be free for the exact body.
+  void ResumeToAFreePath(HybridAStarResult* r) {
+    int calls = 0;
+    while (r->status == HybridAStarStatus::kBudgetExhausted && ++calls < 100000) *r = planner->Resume(*checker);
+    ASSERT_EQ(r->status, HybridAStarStatus::kFound) << r->BriefReport();
+    for (std::size_t i = 0; i < r->path.size(); ++i)
+      EXPECT_FALSE(FootprintCollides(grid, vehicle.footprint, r->path.poses[i].pose))
+          << "pose " << i << " " << r->path.poses[i].pose;
+  }
+  OccupancyGrid grid;
+  DistanceMap map;
+  Vehicle vehicle;
+  std::unique_ptr<CircleFootprintChecker> checker;
+  std::unique_ptr<HybridAStar> planner;
+  const Pose2 start{5, 10, 0}, goal{15, 10, 0};
+};
+
 // On a map updated between slices, an open node or a ray traced after the update must not lean
 // on what was certified on the old map: a box dropped across the way is driven round.
 TEST(HybridAStarResume, UpdatedMapIsCheckedAgain) {
-  OccupancyGrid grid(200, 200, 0.1);
-  DistanceMap map;
-  ASSERT_TRUE(map.Build(grid).ok());
-  const Vehicle v = testing::Hunter2Vehicle();
-  CircleFootprintChecker checker(map, v.footprint, CircleFootprintChecker::Options());
-  HybridAStar::Options o;
-  o.max_expansions = 1;
-  o.analytic_shot_interval = 0;
-  o.goal_position_tolerance_m = 0.5;
-  o.goal_heading_tolerance_rad = 0.3;
-  o.max_planning_time_s = 120.0;
-  HybridAStar planner(v.model, o);
-  const Pose2 start(5, 10, 0), goal(15, 10, 0);
-  HybridAStarResult r = planner.Plan(start, goal, checker);
+  OpenFieldForResume w(1);
+  HybridAStarResult r = w.Plan();
   ASSERT_EQ(r.status, HybridAStarStatus::kBudgetExhausted);
-  std::vector<CellIndex> box;
-  for (int y = 85; y <= 115; ++y)
-    for (int x = 90; x <= 100; ++x) {
-      box.push_back({x, y});
-      grid.Set(x, y, CellState::kOccupied);
-    }
-  ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
-  ASSERT_TRUE(map.Update().ok());
-  int calls = 0;
-  while (r.status == HybridAStarStatus::kBudgetExhausted && ++calls < 100000) r = planner.Resume(checker);
-  ASSERT_EQ(r.status, HybridAStarStatus::kFound) << r.BriefReport();
-  for (std::size_t i = 0; i < r.path.size(); ++i)
-    EXPECT_FALSE(FootprintCollides(grid, v.footprint, r.path.poses[i].pose)) << "pose " << i << " " << r.path.poses[i].pose;
+  w.DropBox(90, 100, 85, 115);
+  w.ResumeToAFreePath(&r);
 }
 
 // A box dropped onto motions the search traced before the update: the way to the goal the
 // resumed search finds first runs through it, so Resume must check it again, drop it and every
 // node grown through the box, and find the way round.
 TEST(HybridAStarResume, PathThroughAnObstacleDroppedOnTracedMotionsIsNotReturned) {
-  OccupancyGrid grid(200, 200, 0.1);
-  DistanceMap map;
-  ASSERT_TRUE(map.Build(grid).ok());
-  const Vehicle v = testing::Hunter2Vehicle();
-  CircleFootprintChecker checker(map, v.footprint, CircleFootprintChecker::Options());
-  HybridAStar::Options o;
-  o.max_expansions = 4;
-  o.analytic_shot_interval = 0;
-  o.goal_position_tolerance_m = 0.5;
-  o.goal_heading_tolerance_rad = 0.3;
-  o.max_planning_time_s = 120.0;
-  o.record_search_tree = true;
-  HybridAStar planner(v.model, o);
-  const Pose2 start(5, 10, 0), goal(15, 10, 0);
-  HybridAStarResult r = planner.Plan(start, goal, checker);
+  OpenFieldForResume w(4, /*record_tree=*/true);
+  HybridAStarResult r = w.Plan();
   ASSERT_EQ(r.status, HybridAStarStatus::kBudgetExhausted);
   // The greedy search has gone straight for the goal: its tree already reaches past the box
   // dropped below (x in [9, 10.1] m, y in [8.5, 11.6] m), right behind it.
   bool crossed = false;
   for (const SearchTreeEdge& e : r.search_tree) crossed = crossed || (e.to.x() > 10.5 && std::abs(e.to.y() - 10.0) < 1.0);
   ASSERT_TRUE(crossed) << "the first slice must have traced motions across the box";
-  std::vector<CellIndex> box;
-  for (int y = 85; y <= 115; ++y)
-    for (int x = 90; x <= 100; ++x) {
-      box.push_back({x, y});
-      grid.Set(x, y, CellState::kOccupied);
-    }
-  ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
-  ASSERT_TRUE(map.Update().ok());
-  int calls = 0;
-  while (r.status == HybridAStarStatus::kBudgetExhausted && ++calls < 100000) r = planner.Resume(checker);
-  ASSERT_EQ(r.status, HybridAStarStatus::kFound) << r.BriefReport();
+  w.DropBox(90, 100, 85, 115);
+  w.ResumeToAFreePath(&r);
   EXPECT_GE(r.statistics.stale_paths_dropped, 1);
-  for (std::size_t i = 0; i < r.path.size(); ++i)
-    EXPECT_FALSE(FootprintCollides(grid, v.footprint, r.path.poses[i].pose)) << "pose " << i << " " << r.path.poses[i].pose;
 }
 
 // The start or the goal covered by the update: Resume says so instead of searching on.
 TEST(HybridAStarResume, StartOrGoalCoveredByTheUpdateEndsTheSearch) {
   for (const bool cover_start : {true, false}) {
-    OccupancyGrid grid(200, 200, 0.1);
-    DistanceMap map;
-    ASSERT_TRUE(map.Build(grid).ok());
-    const Vehicle v = testing::Hunter2Vehicle();
-    CircleFootprintChecker checker(map, v.footprint, CircleFootprintChecker::Options());
-    HybridAStar::Options o;
-    o.max_expansions = 1;
-    o.analytic_shot_interval = 0;
-    HybridAStar planner(v.model, o);
-    const Pose2 start(5, 10, 0), goal(15, 10, 0);
-    ASSERT_EQ(planner.Plan(start, goal, checker).status, HybridAStarStatus::kBudgetExhausted);
-    const Pose2& covered = cover_start ? start : goal;
-    std::vector<CellIndex> box;
+    OpenFieldForResume w(1);
+    ASSERT_EQ(w.Plan().status, HybridAStarStatus::kBudgetExhausted);
+    const Pose2& covered = cover_start ? w.start : w.goal;
     const int cx = static_cast<int>(covered.x() / 0.1), cy = static_cast<int>(covered.y() / 0.1);
-    for (int y = cy - 2; y <= cy + 2; ++y)
-      for (int x = cx - 2; x <= cx + 2; ++x) box.push_back({x, y});
-    ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
-    ASSERT_TRUE(map.Update().ok());
-    const HybridAStarResult r = planner.Resume(checker);
+    w.DropBox(cx - 2, cx + 2, cy - 2, cy + 2);
+    const HybridAStarResult r = w.planner->Resume(*w.checker);
     EXPECT_EQ(r.status, cover_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision)
         << r.BriefReport();
-    EXPECT_FALSE(planner.CanResume());
+    EXPECT_FALSE(w.planner->CanResume());
   }
 }
 

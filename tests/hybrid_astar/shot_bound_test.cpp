@@ -129,16 +129,25 @@ class UniformClearance final : public Field2D {
   double d_;
 };
 
+// 200 km x 200 km of open space (1.6e11 cells of 0.5 m) for the 50 m worlds' car.
+struct HugeOpenMap {
+  static MapBounds Bounds() {
+    MapBounds b;
+    b.width_m = b.height_m = 2e5;
+    b.resolution_m = 0.1;
+    return b;
+  }
+  MapBounds bounds = Bounds();  // (before the checker, which is built from it)
+  UniformClearance field{100.0};
+  CircleFootprintChecker checker{field, bounds, 0.0, testing::LargeCar().footprint, CircleFootprintChecker::Options()};
+};
+
 TEST(ShotBound, HugeMapsGetCoarserCells) {
-  // 200 km x 200 km at 0.5 m would be 1.6e11 cells; the bound caps them at 4 M (about 100 m
-  // here), and stays a valid bound, below the straight line through the open space, if weaker.
-  MapBounds b;
-  b.width_m = b.height_m = 2e5;
-  b.resolution_m = 0.1;
-  const UniformClearance field(100.0);
-  const CircleFootprintChecker checker(field, b, 0.0, testing::LargeCar().footprint, CircleFootprintChecker::Options());
+  // The bound caps the cells at 4 M (about 100 m here), and stays a valid bound, below the
+  // straight line through the open space, if weaker.
+  const HugeOpenMap w;
   ShotBound bound;
-  bound.Build(checker, b, 0.5, 0.05, Pose2(1000.0, 1000.0, 0.0));
+  bound.Build(w.checker, w.bounds, 0.5, 0.05, Pose2(1000.0, 1000.0, 0.0));
   const double straight = std::hypot(4000.0, 4000.0), lower = bound.Lower(5000.0, 5000.0);
   EXPECT_LT(lower, straight);
   EXPECT_GT(lower, 0.5 * straight);
@@ -146,16 +155,12 @@ TEST(ShotBound, HugeMapsGetCoarserCells) {
 }
 
 TEST(ObstacleHeuristic, HugeMapsGetCoarserCells) {
-  // The 2-D cost-to-go of kAdmissible and kObstacleAware over the same 200 km x 200 km: capped
-  // at 4 M cells as well (without the cap, 1.6e11 cells), and still a lower bound of the
-  // distance through the open space, if a weaker one.
-  MapBounds b;
-  b.width_m = b.height_m = 2e5;
-  b.resolution_m = 0.1;
-  const UniformClearance field(100.0);
-  const CircleFootprintChecker checker(field, b, 0.0, testing::LargeCar().footprint, CircleFootprintChecker::Options());
+  // The 2-D cost-to-go of kAdmissible and kObstacleAware: capped at 4 M cells as well (without
+  // the cap, 1.6e11 cells), and still a lower bound of the distance through the open space, if
+  // a weaker one.
+  const HugeOpenMap w;
   ObstacleHeuristic heuristic;
-  heuristic.Build(checker, b, 0.5, Pose2(1000.0, 1000.0, 0.0));
+  heuristic.Build(w.checker, w.bounds, 0.5, Pose2(1000.0, 1000.0, 0.0));
   const double straight = std::hypot(4000.0, 4000.0), lower = heuristic.Lookup(5000.0, 5000.0);
   EXPECT_LE(lower, straight);
   EXPECT_GT(lower, 0.5 * straight);
