@@ -25,6 +25,29 @@ double Percentile(std::vector<double> values, double p) {
   return values[lo] + (values[hi] - values[lo]) * (pos - static_cast<double>(lo));
 }
 
+PeriodMotion DriveControlPeriod(hal::SimulatedAckermannDrive& drive, double t_s, double dt_s,
+                                const OccupancyGrid& truth, const Footprint& footprint, RunMetrics* metrics) {
+  RunMetrics& m = *metrics;
+  const int sub_steps = std::max(1, static_cast<int>(std::ceil(dt_s / drive.options().max_integration_step_s - 1e-9)));
+  const double h = dt_s / sub_steps;
+  PeriodMotion motion;
+  motion.pose = drive.pose();
+  motion.speed_mps = drive.speed_mps();
+  for (int i = 0; i < sub_steps && !motion.collided; ++i) {
+    drive.Step(h);
+    const Pose2 after = drive.pose();
+    const double v = drive.speed_mps();
+    const double w = AngleDiff(after.theta(), motion.pose.theta()) / h;
+    m.distance_m += Distance(motion.pose, after);
+    m.control_effort += (v * v + w * w) * h;
+    m.time_s = t_s + (i + 1) * h;
+    motion.pose = after;
+    motion.speed_mps = v;
+    motion.collided = FootprintCollides(truth, footprint, after);
+  }
+  return motion;
+}
+
 RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_options, const SimOptions& sim) {
   RunRecord run;
   RunMetrics& m = run.metrics;
@@ -142,33 +165,16 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
       run.cycles.push_back(c);
     }
 
-    // Move in the drive's own integration steps (the same motion as one Step(dt)), accounting
-    // for the motion and checking the body against the ground truth after each: between two
-    // control ticks the car can touch an obstacle and leave it again (a reversal's overshoot).
-    const int sub_steps = std::max(1, static_cast<int>(std::ceil(dt / drive.options().max_integration_step_s - 1e-9)));
-    const double h = dt / sub_steps;
-    Pose2 before = drive.pose();
-    double v = drive.speed_mps();
-    bool collided = false;
-    for (int i = 0; i < sub_steps && !collided; ++i) {
-      drive.Step(h);
-      const Pose2 after = drive.pose();
-      v = drive.speed_mps();
-      const double w = AngleDiff(after.theta(), before.theta()) / h;
-      m.distance_m += Distance(before, after);
-      m.control_effort += (v * v + w * w) * h;
-      m.time_s = t + (i + 1) * h;
-      before = after;
-      collided = FootprintCollides(world.truth, footprint, after);
-    }
+    const PeriodMotion motion = DriveControlPeriod(drive, t, dt, world.truth, footprint, &m);
+    const double v = motion.speed_mps;
     ++m.cycles;
     const int direction = std::abs(v) < 1e-3 ? 0 : (v > 0 ? 1 : -1);
     if (direction != 0) {
       if (last_direction != 0 && direction != last_direction) ++m.direction_changes;
       last_direction = direction;
     }
-    if (collided) {
-      run.driven.push_back(before);
+    if (motion.collided) {
+      run.driven.push_back(motion.pose);
       run.speeds.push_back(v);
       m.collision = true;
       m.end_reason = "collision";

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "rteb/core/trajectory.hpp"
+#include "rteb/hal/simulated_drive.hpp"
 #include "rteb/planner/planner.hpp"
 #include "worlds.hpp"
 
@@ -99,6 +100,21 @@ struct RunRecord {
 /// of the exact footprint with the ground truth, or at the time limit. Deterministic for a
 /// seed (planning times aside).
 RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_options, const SimOptions& sim);
+
+/// What one control period of driving did (DriveControlPeriod).
+struct PeriodMotion {
+  bool collided = false;  ///< the body touched the ground truth at an integration step
+  Pose2 pose;             ///< the true pose at the end: the colliding one when collided
+  double speed_mps = 0.0; ///< the true speed there
+};
+
+/// Moves `drive` through one control period of `dt_s` seconds in its own integration steps
+/// (the same motion as one Step(dt_s)) and checks the exact footprint against `truth` after
+/// each: between two control ticks the car can touch an obstacle and leave it again (a
+/// reversal's overshoot, a thin obstacle crossed at speed). Adds each step's distance, control
+/// effort (v² + ω²)·h and end time (from `t_s`) to `metrics`; stops at the first colliding step.
+PeriodMotion DriveControlPeriod(hal::SimulatedAckermannDrive& drive, double t_s, double dt_s,
+                                const OccupancyGrid& truth, const Footprint& footprint, RunMetrics* metrics);
 
 /// The paper's baseline "TEB" from RTEB's options: the same planner without RTEB's additions —
 /// the recovery and the goal aligner — and with TEB's own feasibility check: the footprint of
