@@ -171,10 +171,13 @@ struct HybridAStar::Impl {
   Pose2 start;
   Pose2 goal;
   bool resumable = false;
-  // The checker may answer differently from when some of the nodes were traced (a Resume with a
-  // changed revision): a path found is re-checked before it is returned.
-  bool map_changed = false;
+  // Map epochs: 0 for a Plan, one more at every Resume whose checker may answer differently
+  // (a changed revision). A way to the goal is returned only once every motion on it is known
+  // free in the current epoch (FirstStaleOnChain).
+  std::uint32_t epoch = 0;
   std::vector<std::int8_t> subtree_state;  // StaleSubtree's scratch
+  // Per primitive, its ray and its place in the ray (Ray::primitives).
+  std::vector<int> primitive_ray, primitive_rank;
   bool start_shot_tried = false;  // a failed shot from the start, tried before the 2-D field
   // Lower bounds on the shots' lengths (obstacle_heuristic.hpp), built within a search once
   // kShotsBeforeBound shots have failed; forgotten by every Plan and Resume (the map may change).
@@ -214,11 +217,18 @@ struct HybridAStar::Impl {
       }
       ray->primitives.push_back(i);
     }
-    for (Ray& r : rays) {
+    primitive_ray.assign(primitives.size(), -1);
+    primitive_rank.assign(primitives.size(), -1);
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      Ray& r = rays[k];
       std::sort(r.primitives.begin(), r.primitives.end(), [this](int a, int b) {
         return std::abs(primitives[static_cast<std::size_t>(a)].arc_length_m) <
                std::abs(primitives[static_cast<std::size_t>(b)].arc_length_m);
       });
+      for (std::size_t j = 0; j < r.primitives.size(); ++j) {
+        primitive_ray[static_cast<std::size_t>(r.primitives[j])] = static_cast<int>(k);
+        primitive_rank[static_cast<std::size_t>(r.primitives[j])] = static_cast<int>(j);
+      }
     }
   }
 
@@ -512,25 +522,36 @@ struct HybridAStar::Impl {
     return free;
   }
 
-  // After a map change: the first node on the chain from the start to `last` whose motion from
-  // its parent collides now, or -1 when the whole chain is free on the current map.
-  int FirstStaleOnChain(int last, double step) {
+  // The first node on the chain from the start to `last` whose motion from its parent, traced
+  // in an earlier map epoch, collides in this one; -1 when every motion is free now. A motion is
+  // checked as an expansion would trace it now (its ray from a fresh check of the parent's pose),
+  // so that the answer is the one the search itself would give on the current map; each motion
+  // found free is marked with the epoch and not traced again.
+  int FirstStaleOnChain(int last) {
     chain.clear();
     for (int n = last; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
     for (std::size_t k = chain.size() - 1; k-- > 0;) {
       const Node& parent = nodes[static_cast<std::size_t>(chain[k + 1])];
-      const Node& child = nodes[static_cast<std::size_t>(chain[k])];
-      const MotionPrimitive& p = primitives[static_cast<std::size_t>(child.primitive)];
-      if (!TraceArc(Pose2(parent.x, parent.y, parent.theta), p.curvature_per_m, p.arc_length_m, step)) return chain[k];
+      Node& child = nodes[static_cast<std::size_t>(chain[k])];
+      if (child.epoch == epoch) continue;
+      const Ray& ray = rays[static_cast<std::size_t>(primitive_ray[static_cast<std::size_t>(child.primitive)])];
+      const int end = ray.end_sample[static_cast<std::size_t>(primitive_rank[static_cast<std::size_t>(child.primitive)])];
+      const double c = std::cos(parent.theta), sn = std::sin(parent.theta);
+      const double d = checker->FreeDistance(parent.x, parent.y, c, sn);
+      ++checks;
+      const double certified = std::max(parent.clearance, d);  // as the expansion's first ray
+      if (TraceRay(ray, parent.x, parent.y, c, sn, certified, end + 1) <= end) return chain[k];
+      child.epoch = epoch;
     }
     return -1;
   }
 
-  // After a map change, a way to the goal through node `last` counts only once every motion on
-  // it is checked on the current map; otherwise its first colliding node and all grown from it
-  // leave the search, and this returns false.
-  bool ChainStillFree(int last, double step) {
-    const int first_stale = FirstStaleOnChain(last, step);
+  // A way to the goal through node `last` counts only once every motion on it is free on the
+  // current map; otherwise its first colliding node and all grown from it leave the search, and
+  // this returns false.
+  bool ChainStillFree(int last) {
+    if (epoch == 0) return true;  // no map change since the Plan
+    const int first_stale = FirstStaleOnChain(last);
     if (first_stale < 0) return true;
     StaleSubtree(first_stale);
     ++totals.stale_paths_dropped;
@@ -572,6 +593,9 @@ struct HybridAStar::Impl {
 
   // Expands nodes until the goal, an empty open list or this call's budget; fills `result`.
   void Search(Clock::time_point t0, const CancelPredicate& cancel, HybridAStarResult* result);
+  // Plan, with its time budget counted from t0.
+  HybridAStarResult PlanFrom(Clock::time_point t0, const Pose2& start, const Pose2& goal, const CollisionChecker& checker,
+                             const CancelPredicate& cancel);
 
   bool InGoalTolerance(const Node& n) const {
     const double dx = n.x - goal.x(), dy = n.y - goal.y(), tolerance = options.goal_position_tolerance_m;
@@ -676,8 +700,12 @@ const std::vector<MotionPrimitive>& HybridAStar::primitives() const { return imp
 
 HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const CollisionChecker& checker,
                                     const CancelPredicate& cancel) {
-  const auto t0 = Clock::now();
-  Impl& s = *impl_;
+  return impl_->PlanFrom(Clock::now(), start, goal, checker, cancel);
+}
+
+HybridAStarResult HybridAStar::Impl::PlanFrom(Clock::time_point t0, const Pose2& start, const Pose2& goal,
+                                              const CollisionChecker& checker, const CancelPredicate& cancel) {
+  Impl& s = *this;
   const Options& o = s.options;
   s.resumable = false;
   HybridAStarResult result;
@@ -697,7 +725,7 @@ HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const
     return fail(HybridAStarStatus::kInvalidInput, "the collision checker's map bounds are empty or not finite");
   s.checker = &checker;
   s.checker_revision = checker.Revision();
-  s.map_changed = false;
+  s.epoch = 0;
   s.start = start;
   s.goal = goal;
   s.checks = 0;
@@ -798,14 +826,31 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
   s.checker_revision = revision;
   s.shot_bound_built = false;
   if (!unchanged) {
-    s.map_changed = true;
+    if (++s.epoch == 0) {  // (after 2^32 changes) no node may look traced in the new epoch
+      for (Node& n : s.nodes) n.epoch = 0;
+      s.epoch = 1;
+    }
+    // The start and the goal on the new map first.
     for (const bool at_start : {true, false}) {
-      ++s.checks;
-      if (checker.FreeDistance(at_start ? s.start : s.goal) >= 0.0) continue;
-      HybridAStarResult result;  // (a NaN answer counts as a collision too)
-      result.status = at_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision;
-      result.message = std::string("Resume: the vehicle collides at the ") + (at_start ? "start" : "goal") +
-                       " pose on the updated map";
+      const Pose2& pose = at_start ? s.start : s.goal;
+      HybridAStarStatus status = HybridAStarStatus::kFound;
+      if (!bounds.Contains(pose.x(), pose.y())) {
+        status = at_start ? HybridAStarStatus::kStartOutsideMap : HybridAStarStatus::kGoalOutsideMap;
+      } else {
+        ++s.checks;
+        if (!(checker.FreeDistance(pose) >= 0.0))  // (a NaN answer counts as a collision too)
+          status = at_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision;
+      }
+      if (status == HybridAStarStatus::kFound) continue;
+      HybridAStarResult result;
+      result.status = status;
+      result.message = std::string("Resume: on the updated map the ") + (at_start ? "start" : "goal") +
+                       (status == HybridAStarStatus::kStartOutsideMap || status == HybridAStarStatus::kGoalOutsideMap
+                            ? " position lies outside the map"
+                            : " pose collides");
+      result.statistics = s.totals;
+      result.statistics.collision_checks = s.checks;
+      result.statistics.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
       s.resumable = false;
       return result;
     }
@@ -815,6 +860,16 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
   }
   HybridAStarResult result;
   s.Search(t0, cancel, &result);
+  if (result.status == HybridAStarStatus::kNoPath && s.epoch != 0) {
+    // The open list ran dry on a map that changed during the search. Nodes grown through what
+    // is now an obstacle held bins, and the motions they turned away were never made again, so
+    // this search cannot tell: only a fresh one, on the current map, may say "no path". It runs
+    // within what is left of this call's time budget and a fresh expansion budget.
+    const int dropped = s.totals.stale_paths_dropped;
+    result = s.PlanFrom(t0, s.start, s.goal, checker, cancel);
+    result.statistics.stale_paths_dropped += dropped;
+    result.message = "started afresh on the updated map (the resumed search ran dry): " + result.message;
+  }
   return result;
 }
 
@@ -830,6 +885,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
   int found = -1;
   ReedsSheppPath shot;
   bool found_by_shot = false;
+  bool check_clock = false;
   while (true) {
     const int expanded = stats.expansions - expansions_before;
     if (expanded >= o.max_expansions) {
@@ -837,7 +893,8 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       result.message = "the expansion budget (max_expansions = " + std::to_string(o.max_expansions) + ") ran out";
       break;
     }
-    if ((expanded & 31) == 31) {
+    if ((expanded & 31) == 31 || check_clock) {
+      check_clock = false;
       if (elapsed() > o.max_planning_time_s) {
         result.status = HybridAStarStatus::kBudgetExhausted;
         result.message = "the time budget (max_planning_time_s) ran out";
@@ -859,7 +916,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     if (node.stale) continue;  // grown through a motion that collides on the updated map
     s.GetBin(node.x, node.y, node.theta)->g = -std::numeric_limits<double>::infinity();  // closed
     if (s.InGoalTolerance(node)) {
-      if (s.map_changed && !s.ChainStillFree(current, step)) continue;
+      if (!s.ChainStillFree(current)) {
+        check_clock = true;  // a drop costs a pass over the nodes: the budget is looked at now
+        continue;
+      }
       found = current;
       break;
     }
@@ -869,7 +929,10 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
       if (!tried) {
         ++stats.analytic_shots;
         if (s.ShotIsFree(Pose2(node.x, node.y, node.theta), step, &shot, &node.goal_distance_bound)) {
-          if (s.map_changed && !s.ChainStillFree(current, step)) continue;
+          if (!s.ChainStillFree(current)) {
+            check_clock = true;
+            continue;
+          }
           found = current;
           found_by_shot = true;
           break;
@@ -947,6 +1010,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
         n.goal_distance_bound =
             node.goal_distance_bound + std::abs(s.primitives[static_cast<std::size_t>(n.primitive)].arc_length_m);
         n.direction = static_cast<std::int8_t>(ray.direction);
+        n.epoch = s.epoch;
         bin->g = g;
         if (is_new) {
           s.open.Push(g + h, g, bin->node);
@@ -962,7 +1026,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
   if (found >= 0) s.Finish(found, found_by_shot ? &shot : nullptr, s.start, &result);
   if (o.record_search_tree) {
     for (const Node& n : s.nodes) {
-      if (n.parent < 0) continue;
+      if (n.parent < 0 || n.stale) continue;  // (a stale node's motion may cross a new obstacle)
       const Node& p = s.nodes[static_cast<std::size_t>(n.parent)];
       result.search_tree.push_back({Pose2(p.x, p.y, p.theta), Pose2(n.x, n.y, n.theta),
                                     n.direction > 0 ? Direction::kForward : Direction::kReverse});

@@ -34,6 +34,8 @@ struct Node {
   // Reached through a motion that collides on a map updated since it was traced (Resume): the
   // node and everything grown from it are out of the search (its bin is free again).
   bool stale = false;
+  // The map epoch (HybridAStar::Impl::epoch) its motion from the parent is known free on.
+  std::uint32_t epoch = 0;
 };
 
 /// What the search keeps of one (x, y, theta) bin: the node that holds it and a cost g that

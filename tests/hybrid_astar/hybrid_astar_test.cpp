@@ -593,36 +593,49 @@ TEST(HybridAStarResume, ResumedSearchEqualsOneUninterruptedSearch) {
   }
 }
 
-// The Resume tests' world: 20 m x 20 m, empty until the test drops a box of cells into it
-// (both the grid, for the exact footprint check, and the distance map), the Hunter 2.0 going
-// from (5, 10) to (15, 10) with a goal tolerance and no shots, a search of `budget` expansions
-// a call.
+// The Resume tests' search: `budget` expansions a call, a goal tolerance, no shots.
+HybridAStar::Options ResumeOptions(int budget, bool record_tree = false) {
+  HybridAStar::Options o;
+  o.max_expansions = budget;
+  o.analytic_shot_interval = 0;
+  o.goal_position_tolerance_m = 0.5;
+  o.goal_heading_tolerance_rad = 0.3;
+  o.max_planning_time_s = 120.0;
+  o.record_search_tree = record_tree;
+  return o;
+}
+
+// The Resume tests' world: 20 m x 20 m, empty until the test drops boxes of cells into it (both
+// the grid, for the exact footprint check, and the distance map), the Hunter 2.0 going from
+// (5, 10) to (15, 10) unless the test moves them.
 struct OpenFieldForResume {
-  explicit OpenFieldForResume(int budget, bool record_tree = false)
+  explicit OpenFieldForResume(const HybridAStar::Options& options)
       : grid(200, 200, 0.1), vehicle(testing::Hunter2Vehicle()) {
     EXPECT_TRUE(map.Build(grid).ok());
     checker = std::make_unique<CircleFootprintChecker>(map, vehicle.footprint, CircleFootprintChecker::Options());
-    HybridAStar::Options o;
-    o.max_expansions = budget;
-    o.analytic_shot_interval = 0;
-    o.goal_position_tolerance_m = 0.5;
-    o.goal_heading_tolerance_rad = 0.3;
-    o.max_planning_time_s = 120.0;
-    o.record_search_tree = record_tree;
-    planner = std::make_unique<HybridAStar>(vehicle.model, o);
+    planner = std::make_unique<HybridAStar>(vehicle.model, options);
   }
   HybridAStarResult Plan() { return planner->Plan(start, goal, *checker); }
-  // Occupies cells [x0, x1] x [y0, y1] and updates the distance map.
+  // Occupies cells [x0, x1] x [y0, y1] (clipped to the grid) and updates the distance map.
   void DropBox(int x0, int x1, int y0, int y1) {
-    std::vector<CellIndex> box;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        box.push_back({x, y});
+    AddBox(x0, x1, y0, y1);
+    UpdateMap();
+  }
+  // The same in two steps: boxes added to the grid, then one distance map update for them all.
+  void AddBox(int x0, int x1, int y0, int y1) {
+    for (int y = std::max(0, y0); y <= std::min(grid.height() - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(grid.width() - 1, x1); ++x) {
+        if (grid.IsOccupied(x, y)) continue;
+        added.push_back({x, y});
         grid.Set(x, y, CellState::kOccupied);
       }
-    ASSERT_TRUE(map.ExchangeObstacles(box, {}).ok());
-    ASSERT_TRUE(map.Update().ok());
   }
+  void UpdateMap() {
+    ASSERT_TRUE(map.ExchangeObstacles(added, {}).ok());
+    ASSERT_TRUE(map.Update().ok());
+    added.clear();
+  }
+  std::vector<CellIndex> added;
   // Resumes until the search ends; the path must then be free for the exact body.
   void ResumeToAFreePath(HybridAStarResult* r) {
     int calls = 0;
@@ -637,13 +650,13 @@ struct OpenFieldForResume {
   Vehicle vehicle;
   std::unique_ptr<CircleFootprintChecker> checker;
   std::unique_ptr<HybridAStar> planner;
-  const Pose2 start{5, 10, 0}, goal{15, 10, 0};
+  Pose2 start{5, 10, 0}, goal{15, 10, 0};
 };
 
 // On a map updated between slices, an open node or a ray traced after the update must not lean
 // on what was certified on the old map: a box dropped across the way is driven round.
 TEST(HybridAStarResume, UpdatedMapIsCheckedAgain) {
-  OpenFieldForResume w(1);
+  OpenFieldForResume w(ResumeOptions(1));
   HybridAStarResult r = w.Plan();
   ASSERT_EQ(r.status, HybridAStarStatus::kBudgetExhausted);
   w.DropBox(90, 100, 85, 115);
@@ -654,7 +667,7 @@ TEST(HybridAStarResume, UpdatedMapIsCheckedAgain) {
 // resumed search finds first runs through it, so Resume must check it again, drop it and every
 // node grown through the box, and find the way round.
 TEST(HybridAStarResume, PathThroughAnObstacleDroppedOnTracedMotionsIsNotReturned) {
-  OpenFieldForResume w(4, /*record_tree=*/true);
+  OpenFieldForResume w(ResumeOptions(4, /*record_tree=*/true));
   HybridAStarResult r = w.Plan();
   ASSERT_EQ(r.status, HybridAStarStatus::kBudgetExhausted);
   // The greedy search has gone straight for the goal: its tree already reaches past the box
@@ -667,10 +680,57 @@ TEST(HybridAStarResume, PathThroughAnObstacleDroppedOnTracedMotionsIsNotReturned
   EXPECT_GE(r.statistics.stale_paths_dropped, 1);
 }
 
+// Random boxes dropped between the slices of random searches (with shots and without, the
+// paper's heuristic and the obstacle-aware one): a path Resume returns is free on the final map
+// for the exact body, and it says "no path" only where a fresh search on that map does too.
+TEST(HybridAStarResume, RandomUpdatesBetweenSlicesNeverGiveACollidingPathOrAFalseNoPath) {
+  std::mt19937 rng(7);
+  auto uniform = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  int resumed = 0, found = 0, dropped = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    HybridAStar::Options o = ResumeOptions(2 << uniform(0, 3));
+    o.analytic_shot_interval = trial % 3 == 0 ? 0 : (trial % 3 == 1 ? 1 : 5);
+    o.heuristic = trial % 2 ? HybridAStarHeuristic::kObstacleAware : HybridAStarHeuristic::kPaper;
+    OpenFieldForResume w(o);
+    auto add_random_box = [&](int max_height) {
+      const int x0 = uniform(70, 139), y0 = uniform(20, 179);
+      w.AddBox(x0, x0 + uniform(2, 15), y0, y0 + uniform(2, max_height));
+    };
+    for (int b = uniform(0, 6); b > 0; --b) add_random_box(40);  // before the search
+    w.UpdateMap();
+    w.start = Pose2(uniform(3, 6), uniform(5, 14), 0.0);
+    w.goal = Pose2(uniform(14, 17), uniform(5, 14), (uniform(0, 6) - 3) * 0.4);
+    HybridAStarResult r = w.Plan();
+    if (r.status != HybridAStarStatus::kBudgetExhausted) continue;
+    ++resumed;
+    for (int change = uniform(1, 3); change > 0 && r.status == HybridAStarStatus::kBudgetExhausted; --change) {
+      for (int b = uniform(1, 3); b > 0; --b) add_random_box(trial % 4 == 3 ? 170 : 60);
+      w.UpdateMap();
+      for (int slice = uniform(1, 4); slice > 0 && r.status == HybridAStarStatus::kBudgetExhausted; --slice)
+        r = w.planner->Resume(*w.checker);
+    }
+    for (int calls = 0; r.status == HybridAStarStatus::kBudgetExhausted && calls < 100000; ++calls)
+      r = w.planner->Resume(*w.checker);
+    dropped += r.statistics.stale_paths_dropped;
+    if (r.status == HybridAStarStatus::kFound) {
+      ++found;
+      for (const PathPose& p : r.path.poses) EXPECT_FALSE(FootprintCollides(w.grid, w.vehicle.footprint, p.pose)) << p.pose;
+    } else if (r.status == HybridAStarStatus::kNoPath) {
+      o.max_expansions = 200000;
+      EXPECT_NE(HybridAStar(w.vehicle.model, o).Plan(w.start, w.goal, *w.checker).status, HybridAStarStatus::kFound)
+          << r.BriefReport();
+    }
+  }
+  // Most resumed trials reach the goal, some through ways that the updates made stale.
+  EXPECT_GE(found, 10) << resumed << " trials resumed";
+  EXPECT_GE(dropped, 2) << found << " of " << resumed << " resumed trials found a path";
+}
+
 // The start or the goal covered by the update: Resume says so instead of searching on.
 TEST(HybridAStarResume, StartOrGoalCoveredByTheUpdateEndsTheSearch) {
   for (const bool cover_start : {true, false}) {
-    OpenFieldForResume w(1);
+    OpenFieldForResume w(ResumeOptions(1));
     ASSERT_EQ(w.Plan().status, HybridAStarStatus::kBudgetExhausted);
     const Pose2& covered = cover_start ? w.start : w.goal;
     const int cx = static_cast<int>(covered.x() / 0.1), cy = static_cast<int>(covered.y() / 0.1);

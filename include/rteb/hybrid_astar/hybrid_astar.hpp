@@ -236,12 +236,14 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
   /// goes on exactly as one uninterrupted search. Otherwise — the map updated, or a checker that
   /// promises nothing — every motion traced from here on is checked against it without leaning
   /// on clearances measured before, and the rays' sampling and the kAdmissible / kObstacleAware
-  /// 2-D field are made anew from it; the start and the goal are checked first
-  /// (kStartInCollision, kGoalInCollision end the search), and a way to the goal is returned
-  /// only once every motion on it, those traced before included, is free on the current map:
-  /// otherwise its first colliding node and every node grown from it leave the search, which
-  /// goes on (the result's statistics.stale_paths_dropped counts these). Bins the old 2-D
-  /// field ruled out stay ruled out. The statistics' expansions, nodes, shots and collision
+  /// 2-D field are made anew from it; the start and the goal are checked first (outside the
+  /// map or in collision ends the search), and a way to the goal is returned only once every
+  /// motion on it, those traced before included, is free on the current map: otherwise its
+  /// first colliding node and every node grown from it leave the search, which goes on (the
+  /// result's statistics.stale_paths_dropped counts these). A resumed search that runs dry
+  /// after a change starts afresh on the current map within the call's time budget, so that
+  /// kNoPath always comes from a search on one map. Bins the old 2-D field ruled out stay ruled
+  /// out. The statistics' expansions, nodes, shots and collision
   /// checks count the whole search; the planning time this call. Without a search to continue
   /// it returns kInvalidInput.
   HybridAStarResult Resume(const CollisionChecker& checker, const CancelPredicate& cancel = CancelPredicate());
