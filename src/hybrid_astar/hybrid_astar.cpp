@@ -474,6 +474,37 @@ struct HybridAStar::Impl {
                static_cast<std::int64_t>(ny), options.heading_bins);
   }
 
+  // The motions' sampling step on a map of these bounds.
+  double CollisionStep(const MapBounds& bounds) const {
+    return std::min(options.collision_step_m, 0.5 * bounds.resolution_m);
+  }
+
+  // kFound when the start and the goal lie on the map and the vehicle is free at both (the
+  // start's clearance in *start_clearance); otherwise the failure, described in *why.
+  HybridAStarStatus CheckEndpoints(const CollisionChecker& c, const MapBounds& bounds, double* start_clearance,
+                                   std::string* why) {
+    if (!bounds.Contains(start.x(), start.y())) {
+      *why = "the start position lies outside the map";
+      return HybridAStarStatus::kStartOutsideMap;
+    }
+    if (!bounds.Contains(goal.x(), goal.y())) {
+      *why = "the goal position lies outside the map";
+      return HybridAStarStatus::kGoalOutsideMap;
+    }
+    ++checks;
+    *start_clearance = c.FreeDistance(start);
+    if (!(*start_clearance >= 0.0)) {  // (a NaN answer counts as a collision too)
+      *why = "the vehicle collides at the start pose";
+      return HybridAStarStatus::kStartInCollision;
+    }
+    ++checks;
+    if (!(c.FreeDistance(goal) >= 0.0)) {
+      *why = "the vehicle collides at the goal pose";
+      return HybridAStarStatus::kGoalInCollision;
+    }
+    return HybridAStarStatus::kFound;
+  }
+
   // The 2-D field of the kAdmissible and kObstacleAware heuristics, from the current checker.
   void BuildObstacleField(const MapBounds& bounds) {
     if (options.heuristic == HybridAStarHeuristic::kAdmissible)
@@ -560,12 +591,11 @@ struct HybridAStar::Impl {
 
   // Takes node `root` and every node grown from it out of the search: each is marked stale
   // (skipped when the open list hands it out) and the bin it holds is free again, so that a
-  // motion that avoids the new obstacle can take it. Returns how many nodes went.
-  int StaleSubtree(int root) {
+  // motion that avoids the new obstacle can take it.
+  void StaleSubtree(int root) {
     constexpr std::int8_t kUnknown = 0, kKept = 1, kStale = 2;
     subtree_state.assign(nodes.size(), kUnknown);
     subtree_state[static_cast<std::size_t>(root)] = kStale;
-    int count = 0;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       // Up to the first node whose fate is known (or past the start), then that fate all the way
       // down: every node is walked over once. (Parents are expanded nodes, never updated, so the
@@ -581,14 +611,12 @@ struct HybridAStar::Impl {
       Node& n = nodes[i];
       if (subtree_state[i] != kStale || n.stale) continue;
       n.stale = true;
-      ++count;
       BinRecord* bin = GetBin(n.x, n.y, n.theta);
       if (bin->node == static_cast<std::int32_t>(i)) {
         bin->g = std::numeric_limits<double>::infinity();
         bin->node = -1;
       }
     }
-    return count;
   }
 
   // Expands nodes until the goal, an empty open list or this call's budget; fills `result`.
@@ -729,17 +757,12 @@ HybridAStarResult HybridAStar::Impl::PlanFrom(Clock::time_point t0, const Pose2&
   s.start = start;
   s.goal = goal;
   s.checks = 0;
-  if (!bounds.Contains(start.x(), start.y())) return fail(HybridAStarStatus::kStartOutsideMap, "the start position lies outside the map");
-  if (!bounds.Contains(goal.x(), goal.y())) return fail(HybridAStarStatus::kGoalOutsideMap, "the goal position lies outside the map");
-  ++s.checks;
-  const double start_clearance = checker.FreeDistance(start);
-  if (!(start_clearance >= 0.0))
-    return fail(HybridAStarStatus::kStartInCollision, "the vehicle collides at the start pose");
-  ++s.checks;
-  if (!(checker.FreeDistance(goal) >= 0.0))
-    return fail(HybridAStarStatus::kGoalInCollision, "the vehicle collides at the goal pose");
+  double start_clearance = 0.0;
+  std::string why;
+  const HybridAStarStatus endpoints = s.CheckEndpoints(checker, bounds, &start_clearance, &why);
+  if (endpoints != HybridAStarStatus::kFound) return fail(endpoints, why);
 
-  const double step = std::min(o.collision_step_m, 0.5 * bounds.resolution_m);
+  const double step = s.CollisionStep(bounds);
   s.PrepareRays(step);
   s.bin_m = SnapToResolution(o.xy_bin_m, bounds.resolution_m);
   s.inv_bin = 1.0 / s.bin_m;
@@ -831,23 +854,13 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
       s.epoch = 1;
     }
     // The start and the goal on the new map first.
-    for (const bool at_start : {true, false}) {
-      const Pose2& pose = at_start ? s.start : s.goal;
-      HybridAStarStatus status = HybridAStarStatus::kFound;
-      if (!bounds.Contains(pose.x(), pose.y())) {
-        status = at_start ? HybridAStarStatus::kStartOutsideMap : HybridAStarStatus::kGoalOutsideMap;
-      } else {
-        ++s.checks;
-        if (!(checker.FreeDistance(pose) >= 0.0))  // (a NaN answer counts as a collision too)
-          status = at_start ? HybridAStarStatus::kStartInCollision : HybridAStarStatus::kGoalInCollision;
-      }
-      if (status == HybridAStarStatus::kFound) continue;
+    double start_clearance = 0.0;
+    std::string why;
+    const HybridAStarStatus endpoints = s.CheckEndpoints(checker, bounds, &start_clearance, &why);
+    if (endpoints != HybridAStarStatus::kFound) {
       HybridAStarResult result;
-      result.status = status;
-      result.message = std::string("Resume: on the updated map the ") + (at_start ? "start" : "goal") +
-                       (status == HybridAStarStatus::kStartOutsideMap || status == HybridAStarStatus::kGoalOutsideMap
-                            ? " position lies outside the map"
-                            : " pose collides");
+      result.status = endpoints;
+      result.message = "Resume: on the updated map " + why;
       result.statistics = s.totals;
       result.statistics.collision_checks = s.checks;
       result.statistics.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -855,7 +868,7 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
       return result;
     }
     for (Node& n : s.nodes) n.clearance = 0.0;
-    s.PrepareRays(std::min(s.options.collision_step_m, 0.5 * bounds.resolution_m));
+    s.PrepareRays(s.CollisionStep(bounds));
     s.BuildObstacleField(bounds);
   }
   HybridAStarResult result;
