@@ -8,6 +8,19 @@
 namespace rteb {
 namespace hybrid_astar_detail {
 
+namespace {
+
+// `cell_m`, doubled until a grid of cells(cell_m) cells has at most 4 M of them (huge maps get
+// coarser cells; the 2-D field and the shot bound stay valid, only weaker).
+template <typename Cells>
+double CappedCell(double cell_m, const Cells& cells) {
+  constexpr double kMaxCells = 4194304.0;
+  while (cells(cell_m) > kMaxCells) cell_m *= 2.0;
+  return cell_m;
+}
+
+}  // namespace
+
 void CellGrid::Reset(const MapBounds& bounds, double cell_m, int nx, int ny) {
   bounds_ = bounds;
   cos_ = std::cos(bounds.origin.theta());
@@ -32,11 +45,9 @@ bool CellGrid::Open(const CollisionChecker& checker, int i, int j) const {
 
 void ObstacleHeuristic::Build(const CollisionChecker& checker, const MapBounds& bounds, double cell_m,
                               const Pose2& goal) {
-  // At most kMaxCells cells: a huge map gets coarser ones (the distances stay lower bounds,
-  // Lookup's correction is in cells).
-  constexpr double kMaxCells = 4194304.0;
+  // (On coarser cells the distances stay lower bounds: Lookup's correction is in cells.)
   auto side = [](double length_m, double c) { return std::max(1.0, std::ceil(length_m / c - 1e-9)); };
-  while (side(bounds.width_m, cell_m) * side(bounds.height_m, cell_m) > kMaxCells) cell_m *= 2.0;
+  cell_m = CappedCell(cell_m, [&](double c) { return side(bounds.width_m, c) * side(bounds.height_m, c); });
   grid_.Reset(bounds, cell_m, static_cast<int>(side(bounds.width_m, cell_m)),
               static_cast<int>(side(bounds.height_m, cell_m)));
   const int nx = grid_.nx(), ny = grid_.ny();
@@ -94,14 +105,12 @@ void ShotBound::Build(const CollisionChecker& checker, const MapBounds& bounds, 
                       const Pose2& goal) {
   known_ = false;  // until the search below has run: Lower knows nothing
   // Cells covering the closed rectangle [0, width] x [0, height] (a position on the far border
-  // lies in the last cell), at most kMaxCells of them: huge maps get coarser cells (any cell
-  // with 0.99 cell > step gives a valid bound, only a weaker one).
-  constexpr double kMaxCells = 4194304.0;
+  // lies in the last cell), capped in number (any cell with 0.99 cell > step gives a valid
+  // bound, only a weaker one).
   if (!(std::isfinite(bounds.width_m) && std::isfinite(bounds.height_m) && cell_m > 0.0)) return;
-  auto cells = [&bounds](double c) {
+  cell_m = CappedCell(cell_m, [&bounds](double c) {
     return (std::floor(bounds.width_m / c) + 1.0) * (std::floor(bounds.height_m / c) + 1.0);
-  };
-  while (cells(cell_m) > kMaxCells) cell_m *= 2.0;
+  });
   per_hop_m_ = 0.99 * cell_m - step_m;
   if (!(per_hop_m_ > 0.0)) return;
   grid_.Reset(bounds, cell_m, static_cast<int>(std::floor(bounds.width_m / cell_m)) + 1,
