@@ -10,19 +10,10 @@
 
 #include <rteb/core.hpp>
 
-namespace {
-
-bool EndsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : std::string(RTEB_DATA_DIR) + "/maps/mrpb/track/map.yaml";
-  // Moving AI maps carry no resolution: 0.1 m cells here.
-  rteb::Result<rteb::OccupancyGrid> map =
-      EndsWith(path, ".map") ? rteb::LoadMovingAiMap(path, 0.1) : rteb::LoadRosMap(path);
+  // Either format by the file's name; Moving AI maps carry no resolution: 0.1 m cells here.
+  rteb::Result<rteb::OccupancyGrid> map = rteb::LoadMap(path, 0.1);
   if (!map) {
     std::fprintf(stderr, "%s\n", map.error().c_str());
     return 1;

@@ -11,14 +11,6 @@
 
 #include "scenario.hpp"
 
-namespace {
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: rteb_map_info MAP.yaml|MAP.map [...]\n");
@@ -29,7 +21,7 @@ int main(int argc, char** argv) {
   int failures = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string path = argv[i];
-    rteb::Result<rteb::OccupancyGrid> map = EndsWith(path, ".map") ? rteb::LoadMovingAiMap(path) : rteb::LoadRosMap(path);
+    rteb::Result<rteb::OccupancyGrid> map = rteb::LoadMap(path);
     if (!map) {
       std::fprintf(stderr, "error: %s\n", map.error().c_str());
       ++failures;

@@ -283,6 +283,24 @@ TEST(LoadMovingAiMap, ReadsTopRowFirst) {
   EXPECT_EQ(g.Count(CellState::kOccupied), 3u);
 }
 
+TEST(LoadMap, PicksTheFormatByTheFileName) {
+  const std::string moving_ai = TmpPath("pick.map");
+  WriteFile(moving_ai, "type octile\nheight 1\nwidth 2\nmap\n.@\n");
+  const Result<OccupancyGrid> a = LoadMap(moving_ai, 0.5);
+  ASSERT_TRUE(a.ok()) << a.error();
+  EXPECT_DOUBLE_EQ(a.value().resolution(), 0.5);
+  EXPECT_EQ(a.value().At(1, 0), CellState::kOccupied);
+  OccupancyGrid g(3, 2, 0.05);
+  g.Set(2, 1, CellState::kOccupied);
+  const std::string ros = TmpPath("pick.yaml");
+  ASSERT_TRUE(SaveRosMap(g, ros).ok());
+  const Result<OccupancyGrid> b = LoadMap(ros);
+  ASSERT_TRUE(b.ok()) << b.error();
+  EXPECT_TRUE(b.value() == g);
+  // A missing .map file is reported by the Moving AI reader.
+  ExpectError(LoadMap(TmpPath("none.map")), "none.map", "Moving AI map");
+}
+
 TEST(LoadMovingAiMap, Errors) {
   auto check = [](const std::string& content, const std::string& what) {
     const std::string path = TmpPath("bad.map");

@@ -94,8 +94,7 @@ Result<World> MakeWorld(const std::string& spec, std::uint32_t seed) {
       test = static_cast<int>(value);
     }
     if (file.empty()) return fail("expected map:FILE[:TEST]");
-    const bool moving_ai = file.size() > 4 && file.compare(file.size() - 4, 4, ".map") == 0;
-    Result<OccupancyGrid> grid = moving_ai ? LoadMovingAiMap(file, 0.1) : LoadRosMap(file);
+    Result<OccupancyGrid> grid = LoadMap(file, 0.1);
     if (!grid) return fail(grid.error());
     const std::string config = file.substr(0, file.find_last_of('/') + 1) + "config.txt";
     const auto pairs = ReadMrpbConfig(config);

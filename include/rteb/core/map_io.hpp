@@ -39,4 +39,8 @@ RTEB_CORE_EXPORT Status SaveRosMap(const OccupancyGrid& grid, const std::string&
 /// is (0, 0, 0) and cells are `resolution_m` wide.
 RTEB_CORE_EXPORT Result<OccupancyGrid> LoadMovingAiMap(const std::string& path, double resolution_m = 1.0);
 
+/// Either format by the file's name: a path ending in ".map" is read with LoadMovingAiMap (at
+/// `moving_ai_resolution_m`, which that format does not carry), any other with LoadRosMap.
+RTEB_CORE_EXPORT Result<OccupancyGrid> LoadMap(const std::string& path, double moving_ai_resolution_m = 1.0);
+
 }  // namespace rteb
