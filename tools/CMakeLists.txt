@@ -1,5 +1,5 @@
 # Command-line programs and the simulation library they share (not installed).
-add_library(rteb_sim_lib STATIC sim/worlds.cpp sim/closed_loop.cpp sim/scenario.cpp)
+add_library(rteb_sim_lib STATIC sim/worlds.cpp sim/closed_loop.cpp sim/scenario.cpp sim/text.cpp)
 target_include_directories(rteb_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(rteb_sim_lib PUBLIC rteb::planner rteb::hal)
 

@@ -12,6 +12,7 @@
 #include "rteb/hal/simulated_drive.hpp"
 #include "rteb/hal/simulated_gnss_receiver.hpp"
 #include "sensor.hpp"
+#include "text.hpp"
 #include "rteb/core/svg_writer.hpp"
 
 namespace rteb::sim {
@@ -224,47 +225,29 @@ bool WriteRunSvg(const World& world, const RunRecord& run, const Footprint& foot
   return svg.Save(path);
 }
 
-namespace {
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-}  // namespace
-
 std::string RunToJson(const World& world, const std::string& planner_name, const RunRecord& run) {
   const RunMetrics& m = run.metrics;
   std::ostringstream os;
   os << "{\"world\": " << JsonString(world.name) << ", \"planner\": " << JsonString(planner_name)
      << ", \"success\": " << (m.success ? "true" : "false") << ", \"collision\": " << (m.collision ? "true" : "false")
      << ", \"timeout\": " << (m.timeout ? "true" : "false") << ", \"end_reason\": " << JsonString(m.end_reason)
-     << ", \"distance_m\": " << Num(m.distance_m) << ", \"time_s\": " << Num(m.time_s)
-     << ", \"control_effort\": " << Num(m.control_effort)
-     << ", \"final_position_error_m\": " << Num(m.final_position_error_m)
-     << ", \"final_heading_error_rad\": " << Num(m.final_heading_error_rad)
-     << ", \"plan_ms_median\": " << Num(m.plan_ms_median) << ", \"plan_ms_p95\": " << Num(m.plan_ms_p95)
-     << ", \"plan_ms_max\": " << Num(m.plan_ms_max) << ", \"planning_hz_median\": " << Num(m.planning_hz_median)
+     << ", \"distance_m\": " << JsonNumber(m.distance_m) << ", \"time_s\": " << JsonNumber(m.time_s)
+     << ", \"control_effort\": " << JsonNumber(m.control_effort)
+     << ", \"final_position_error_m\": " << JsonNumber(m.final_position_error_m)
+     << ", \"final_heading_error_rad\": " << JsonNumber(m.final_heading_error_rad)
+     << ", \"plan_ms_median\": " << JsonNumber(m.plan_ms_median) << ", \"plan_ms_p95\": " << JsonNumber(m.plan_ms_p95)
+     << ", \"plan_ms_max\": " << JsonNumber(m.plan_ms_max) << ", \"planning_hz_median\": " << JsonNumber(m.planning_hz_median)
      << ", \"cycles\": " << m.cycles << ", \"recoveries\": " << m.recoveries
      << ", \"direction_changes\": " << m.direction_changes << ", \"last_message\": " << JsonString(run.last_message);
   if (!run.cycles.empty()) {
     os << ", \"cycle_log\": [";
     for (std::size_t i = 0; i < run.cycles.size(); ++i) {
       const CycleRecord& c = run.cycles[i];
-      os << (i ? ", " : "") << "{\"t\": " << Num(c.time_s) << ", \"x\": " << Num(c.truth.x()) << ", \"y\": "
-         << Num(c.truth.y()) << ", \"theta\": " << Num(c.truth.theta()) << ", \"est_x\": " << Num(c.estimate.x())
-         << ", \"est_y\": " << Num(c.estimate.y()) << ", \"v\": " << Num(c.speed_mps)
-         << ", \"steering\": " << Num(c.steering_rad) << ", \"status\": " << JsonString(ToString(c.status))
-         << ", \"recovery\": " << (c.recovery ? "true" : "false") << ", \"plan_ms\": " << Num(c.plan_ms) << "}";
+      os << (i ? ", " : "") << "{\"t\": " << JsonNumber(c.time_s) << ", \"x\": " << JsonNumber(c.truth.x()) << ", \"y\": "
+         << JsonNumber(c.truth.y()) << ", \"theta\": " << JsonNumber(c.truth.theta()) << ", \"est_x\": " << JsonNumber(c.estimate.x())
+         << ", \"est_y\": " << JsonNumber(c.estimate.y()) << ", \"v\": " << JsonNumber(c.speed_mps)
+         << ", \"steering\": " << JsonNumber(c.steering_rad) << ", \"status\": " << JsonString(ToString(c.status))
+         << ", \"recovery\": " << (c.recovery ? "true" : "false") << ", \"plan_ms\": " << JsonNumber(c.plan_ms) << "}";
     }
     os << "]";
   }

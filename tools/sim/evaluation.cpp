@@ -19,6 +19,7 @@
 #include "rteb/hybrid_astar/hybrid_astar.hpp"
 #include "rteb/voronoi/distance_map.hpp"
 #include "scenario.hpp"
+#include "text.hpp"
 
 #ifndef RTEB_EVAL_DATA_DIR
 #define RTEB_EVAL_DATA_DIR "data"
@@ -48,28 +49,6 @@ std::string Fixed(double v, int precision) {
   return buf;
 }
 
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) >= 0x20) {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
@@ -95,15 +74,6 @@ std::string PlannerLabel(const std::string& planner) {
   std::string s = planner;
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
-}
-
-std::vector<std::string> SplitList(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(s);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!s.empty() && s.back() == sep) parts.emplace_back();
-  return parts;
 }
 
 bool ParseNumber(const std::string& s, double* out) {

@@ -7,6 +7,7 @@
 
 #include "rteb/core/collision.hpp"
 #include "rteb/core/map_io.hpp"
+#include "text.hpp"
 
 namespace rteb::sim {
 namespace {
@@ -18,19 +19,10 @@ bool ParseDouble(const std::string& s, double* out) {
   return end == s.c_str() + s.size() && std::isfinite(*out);
 }
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(s);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!s.empty() && s.back() == sep) parts.emplace_back();
-  return parts;
-}
-
 }  // namespace
 
 Result<Pose2> ParsePose(const std::string& text) {
-  const auto parts = Split(text, ',');
+  const auto parts = SplitList(text, ',');
   double v[3];
   if (parts.size() != 3 || !ParseDouble(parts[0], &v[0]) || !ParseDouble(parts[1], &v[1]) ||
       !ParseDouble(parts[2], &v[2]))
