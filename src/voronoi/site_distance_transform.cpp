@@ -74,13 +74,17 @@ void SiteDistanceTransform::InitRing() {
   border_.clear();
 }
 
-void SiteDistanceTransform::Reset(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
+std::size_t SiteDistanceTransform::SetShape(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
   width_ = width;
   height_ = height;
   stride_ = width + 2;
   ring_sites_ = ring_sites;
   max_sqdist_ = std::min<std::int64_t>(max_sqdist, kInfSq - 1);
-  const std::size_t n = static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
+  return static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
+}
+
+void SiteDistanceTransform::Reset(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
+  const std::size_t n = SetShape(width, height, ring_sites, max_sqdist);
   sqdist_.assign(n, kInfSq);
   label_.assign(n, kNone);
   flags_.assign(n, 0);
@@ -88,12 +92,7 @@ void SiteDistanceTransform::Reset(int width, int height, bool ring_sites, std::i
 }
 
 void SiteDistanceTransform::PrepareFullBuild(int width, int height, bool ring_sites, std::int64_t max_sqdist) {
-  width_ = width;
-  height_ = height;
-  stride_ = width + 2;
-  ring_sites_ = ring_sites;
-  max_sqdist_ = std::min<std::int64_t>(max_sqdist, kInfSq - 1);
-  const std::size_t n = static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
+  const std::size_t n = SetShape(width, height, ring_sites, max_sqdist);
   // resize() keeps the old contents: every inner cell is overwritten by the full build.
   sqdist_.resize(n);
   label_.resize(n);

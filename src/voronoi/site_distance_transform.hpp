@@ -140,6 +140,8 @@ class SiteDistanceTransform {
   bool MayPassThrough(std::uint32_t n, std::int64_t ax, std::int64_t ay, Label o, std::int64_t d) const;
   bool FirstPassThrough(std::uint32_t n, Label o);
   void ClearPassThroughSet();
+  // Sets the dimensions, the ring's kind and the distance cap; returns the padded cell count.
+  std::size_t SetShape(int width, int height, bool ring_sites, std::int64_t max_sqdist);
   void InitRing();
   bool SolveRowWindowed(int y, const std::int32_t* nearest_row);
   void SolveRowEnvelope(int y, const std::int32_t* nearest_row);
