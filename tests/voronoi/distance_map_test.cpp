@@ -15,9 +15,7 @@ namespace {
 using voronoi_scenarios::RandomBlocks;
 using voronoi_scenarios::RandomCells;
 
-struct Site {
-  int x, y;
-};
+using Site = CellIndex;
 
 // Every obstacle cell (per the unknown policy) plus, for the wall policy, the ring of wall cells.
 std::vector<Site> Obstacles(const OccupancyGrid& g, const DistanceMap::Options& o) {
@@ -28,16 +26,7 @@ std::vector<Site> Obstacles(const OccupancyGrid& g, const DistanceMap::Options& 
       if (c == CellState::kOccupied || (c == CellState::kUnknown && o.unknown_cells == UnknownCellPolicy::kObstacle))
         s.push_back({x, y});
     }
-  if (o.outside == OutsideMapPolicy::kWall) {
-    for (int x = -1; x <= g.width(); ++x) {
-      s.push_back({x, -1});
-      s.push_back({x, g.height()});
-    }
-    for (int y = 0; y < g.height(); ++y) {
-      s.push_back({-1, y});
-      s.push_back({g.width(), y});
-    }
-  }
+  if (o.outside == OutsideMapPolicy::kWall) voronoi_scenarios::AppendWallRing(g, &s);
   return s;
 }
 

@@ -5,11 +5,25 @@
 #include <algorithm>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "rteb/core/occupancy_grid.hpp"
 
 namespace rteb {
 namespace voronoi_scenarios {
+
+/// Appends the ring of cells just outside `g` (x = -1 and width, y = -1 and height, corners
+/// included): the sites of the wall that OutsideMapPolicy::kWall puts round the map.
+inline void AppendWallRing(const OccupancyGrid& g, std::vector<CellIndex>* sites) {
+  for (int x = -1; x <= g.width(); ++x) {
+    sites->push_back({x, -1});
+    sites->push_back({x, g.height()});
+  }
+  for (int y = 0; y < g.height(); ++y) {
+    sites->push_back({-1, y});
+    sites->push_back({g.width(), y});
+  }
+}
 
 /// A side x side grid (resolution_m cells, origin `origin`) with random axis-aligned rectangular
 /// blocks of min_block..max_block cells a side, added until at least `fraction` of the cells are

@@ -18,16 +18,7 @@ std::vector<CellIndex> ObstacleCells(const OccupancyGrid& g, bool wall) {
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x)
       if (g.At(x, y) != CellState::kFree) s.push_back({x, y});
-  if (wall) {
-    for (int x = -1; x <= g.width(); ++x) {
-      s.push_back({x, -1});
-      s.push_back({x, g.height()});
-    }
-    for (int y = 0; y < g.height(); ++y) {
-      s.push_back({-1, y});
-      s.push_back({g.width(), y});
-    }
-  }
+  if (wall) voronoi_scenarios::AppendWallRing(g, &s);
   return s;
 }
 
