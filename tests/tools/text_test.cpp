@@ -1,7 +1,8 @@
 #include "text.hpp"
 
-#include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
