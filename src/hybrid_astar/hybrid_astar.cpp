@@ -122,6 +122,8 @@ struct Ray {
 
 using Clock = std::chrono::steady_clock;
 
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
 // `length_m` rounded to a whole number (>= 1) of map cells of `resolution_m`.
 double SnapToResolution(double length_m, double resolution_m) {
   return std::max(1.0, std::round(length_m / resolution_m)) * resolution_m;
@@ -480,7 +482,8 @@ struct HybridAStar::Impl {
   }
 
   // kFound when the start and the goal lie on the map and the vehicle is free at both (the
-  // start's clearance in *start_clearance); otherwise the failure, described in *why.
+  // start's clearance in *start_clearance unless it is null); otherwise the failure, described
+  // in *why.
   HybridAStarStatus CheckEndpoints(const CollisionChecker& c, const MapBounds& bounds, double* start_clearance,
                                    std::string* why) {
     if (!bounds.Contains(start.x(), start.y())) {
@@ -492,8 +495,9 @@ struct HybridAStar::Impl {
       return HybridAStarStatus::kGoalOutsideMap;
     }
     ++checks;
-    *start_clearance = c.FreeDistance(start);
-    if (!(*start_clearance >= 0.0)) {  // (a NaN answer counts as a collision too)
+    const double clearance = c.FreeDistance(start);
+    if (start_clearance) *start_clearance = clearance;
+    if (!(clearance >= 0.0)) {  // (a NaN answer counts as a collision too)
       *why = "the vehicle collides at the start pose";
       return HybridAStarStatus::kStartInCollision;
     }
@@ -737,11 +741,10 @@ HybridAStarResult HybridAStar::Impl::PlanFrom(Clock::time_point t0, const Pose2&
   const Options& o = s.options;
   s.resumable = false;
   HybridAStarResult result;
-  auto elapsed = [&t0]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   auto fail = [&](HybridAStarStatus status, const std::string& message) {
     result.status = status;
     result.message = message;
-    result.statistics.planning_time_s = elapsed();
+    result.statistics.planning_time_s = SecondsSince(t0);
     result.statistics.collision_checks = s.checks;
     return result;
   };
@@ -787,7 +790,7 @@ HybridAStarResult HybridAStar::Impl::PlanFrom(Clock::time_point t0, const Pose2&
       result.statistics = s.totals;
       s.Finish(0, &shot, start, &result);
       result.statistics.collision_checks = s.checks;
-      result.statistics.planning_time_s = elapsed();
+      result.statistics.planning_time_s = SecondsSince(t0);
       return result;
     }
   }
@@ -854,16 +857,15 @@ HybridAStarResult HybridAStar::Resume(const CollisionChecker& checker, const Can
       s.epoch = 1;
     }
     // The start and the goal on the new map first.
-    double start_clearance = 0.0;
     std::string why;
-    const HybridAStarStatus endpoints = s.CheckEndpoints(checker, bounds, &start_clearance, &why);
+    const HybridAStarStatus endpoints = s.CheckEndpoints(checker, bounds, nullptr, &why);
     if (endpoints != HybridAStarStatus::kFound) {
       HybridAStarResult result;
       result.status = endpoints;
       result.message = "Resume: on the updated map " + why;
       result.statistics = s.totals;
       result.statistics.collision_checks = s.checks;
-      result.statistics.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      result.statistics.planning_time_s = SecondsSince(t0);
       s.resumable = false;
       return result;
     }
@@ -891,7 +893,6 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
   const Options& o = s.options;
   HybridAStarResult& result = *out;
   const double step = s.rays_step;
-  auto elapsed = [&t0]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   s.resumable = false;
   const int expansions_before = s.totals.expansions;
   HybridAStarStatistics& stats = s.totals;
@@ -908,7 +909,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
     }
     if ((expanded & 31) == 31 || check_clock) {
       check_clock = false;
-      if (elapsed() > o.max_planning_time_s) {
+      if (SecondsSince(t0) > o.max_planning_time_s) {
         result.status = HybridAStarStatus::kBudgetExhausted;
         result.message = "the time budget (max_planning_time_s) ran out";
         break;
@@ -1047,7 +1048,7 @@ void HybridAStar::Impl::Search(Clock::time_point t0, const CancelPredicate& canc
   }
   if (result.status == HybridAStarStatus::kBudgetExhausted) s.resumable = true;
   result.statistics.collision_checks = s.checks;
-  result.statistics.planning_time_s = elapsed();
+  result.statistics.planning_time_s = SecondsSince(t0);
 }
 
 }  // namespace rteb
