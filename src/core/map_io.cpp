@@ -286,7 +286,8 @@ Status SaveRosMap(const OccupancyGrid& grid, const std::string& yaml_path) {
 
 Result<OccupancyGrid> LoadMap(const std::string& path, double moving_ai_resolution_m) {
   const std::string suffix = ".map";
-  const bool moving_ai = path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  const bool moving_ai =
+      path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
   return moving_ai ? LoadMovingAiMap(path, moving_ai_resolution_m) : LoadRosMap(path);
 }
 

@@ -569,8 +569,9 @@ struct HybridAStar::Impl {
       const Node& parent = nodes[static_cast<std::size_t>(chain[k + 1])];
       Node& child = nodes[static_cast<std::size_t>(chain[k])];
       if (child.epoch == epoch) continue;
-      const Ray& ray = rays[static_cast<std::size_t>(primitive_ray[static_cast<std::size_t>(child.primitive)])];
-      const int end = ray.end_sample[static_cast<std::size_t>(primitive_rank[static_cast<std::size_t>(child.primitive)])];
+      const auto primitive = static_cast<std::size_t>(child.primitive);
+      const Ray& ray = rays[static_cast<std::size_t>(primitive_ray[primitive])];
+      const int end = ray.end_sample[static_cast<std::size_t>(primitive_rank[primitive])];
       const double c = std::cos(parent.theta), sn = std::sin(parent.theta);
       const double d = checker->FreeDistance(parent.x, parent.y, c, sn);
       ++checks;

@@ -235,17 +235,19 @@ std::string RunToJson(const World& world, const std::string& planner_name, const
      << ", \"control_effort\": " << JsonNumber(m.control_effort)
      << ", \"final_position_error_m\": " << JsonNumber(m.final_position_error_m)
      << ", \"final_heading_error_rad\": " << JsonNumber(m.final_heading_error_rad)
-     << ", \"plan_ms_median\": " << JsonNumber(m.plan_ms_median) << ", \"plan_ms_p95\": " << JsonNumber(m.plan_ms_p95)
-     << ", \"plan_ms_max\": " << JsonNumber(m.plan_ms_max) << ", \"planning_hz_median\": " << JsonNumber(m.planning_hz_median)
+     << ", \"plan_ms_median\": " << JsonNumber(m.plan_ms_median)
+     << ", \"plan_ms_p95\": " << JsonNumber(m.plan_ms_p95) << ", \"plan_ms_max\": " << JsonNumber(m.plan_ms_max)
+     << ", \"planning_hz_median\": " << JsonNumber(m.planning_hz_median)
      << ", \"cycles\": " << m.cycles << ", \"recoveries\": " << m.recoveries
      << ", \"direction_changes\": " << m.direction_changes << ", \"last_message\": " << JsonString(run.last_message);
   if (!run.cycles.empty()) {
     os << ", \"cycle_log\": [";
     for (std::size_t i = 0; i < run.cycles.size(); ++i) {
       const CycleRecord& c = run.cycles[i];
-      os << (i ? ", " : "") << "{\"t\": " << JsonNumber(c.time_s) << ", \"x\": " << JsonNumber(c.truth.x()) << ", \"y\": "
-         << JsonNumber(c.truth.y()) << ", \"theta\": " << JsonNumber(c.truth.theta()) << ", \"est_x\": " << JsonNumber(c.estimate.x())
-         << ", \"est_y\": " << JsonNumber(c.estimate.y()) << ", \"v\": " << JsonNumber(c.speed_mps)
+      os << (i ? ", " : "") << "{\"t\": " << JsonNumber(c.time_s) << ", \"x\": " << JsonNumber(c.truth.x())
+         << ", \"y\": " << JsonNumber(c.truth.y()) << ", \"theta\": " << JsonNumber(c.truth.theta())
+         << ", \"est_x\": " << JsonNumber(c.estimate.x()) << ", \"est_y\": " << JsonNumber(c.estimate.y())
+         << ", \"v\": " << JsonNumber(c.speed_mps)
          << ", \"steering\": " << JsonNumber(c.steering_rad) << ", \"status\": " << JsonString(ToString(c.status))
          << ", \"recovery\": " << (c.recovery ? "true" : "false") << ", \"plan_ms\": " << JsonNumber(c.plan_ms) << "}";
     }
