@@ -5,6 +5,7 @@
 #include "rteb/core/angle.hpp"
 #include "rteb/core/collision.hpp"
 #include "rteb/core/field2d.hpp"
+#include "rteb/core/file_io.hpp"
 #include "rteb/core/footprint.hpp"
 #include "rteb/core/map_io.hpp"
 #include "rteb/core/occupancy_grid.hpp"

@@ -1,15 +1,19 @@
 #include "rteb/core/map_io.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "rteb/core/file_io.hpp"
 
 namespace rteb {
 namespace {
@@ -27,12 +31,7 @@ std::string ReplaceExtension(const std::string& path, const std::string& ext) {
   return path.substr(0, dot) + ext;
 }
 
-bool ReadWholeFile(const std::string& path, std::string* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
-}
+bool IsSpace(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
 
 // A grey image as read from a PGM file, first row = top row.
 struct GreyImage {
@@ -47,20 +46,31 @@ class PgmHeaderReader {
  public:
   explicit PgmHeaderReader(const std::string& data) : data_(data) {}
 
-  // Reads an unsigned decimal integer; false if none, or if it exceeds `max`.
-  bool ReadUnsigned(long max, long* value) {
+  enum class Token { kOk, kMissing, kTooLarge };
+
+  // Reads an unsigned decimal integer, which must end at white space, a comment or the end of
+  // the data (so "3.5" or "12ab" are not numbers); kTooLarge when it exceeds `max`.
+  Token ReadUnsigned(long max, long* value) {
     SkipSpaceAndComments();
-    if (pos_ >= data_.size() || !std::isdigit(static_cast<unsigned char>(data_[pos_]))) return false;
+    if (pos_ >= data_.size() || !std::isdigit(static_cast<unsigned char>(data_[pos_]))) return Token::kMissing;
     long v = 0;
+    bool too_large = false;
     while (pos_ < data_.size() && std::isdigit(static_cast<unsigned char>(data_[pos_]))) {
-      v = v * 10 + (data_[pos_] - '0');
-      if (v > max) return false;
+      if (!too_large) v = v * 10 + (data_[pos_] - '0');
+      too_large = too_large || v > max;
       ++pos_;
     }
+    if (pos_ < data_.size() && !IsSpace(data_[pos_]) && data_[pos_] != '#') return Token::kMissing;
+    if (too_large) return Token::kTooLarge;
     *value = v;
-    return true;
+    return Token::kOk;
   }
   std::size_t pos() const { return pos_; }
+  std::size_t remaining() const { return data_.size() - pos_; }
+  bool AtEnd() {
+    SkipSpaceAndComments();
+    return pos_ >= data_.size();
+  }
   void Advance() { ++pos_; }
 
  private:
@@ -81,41 +91,46 @@ class PgmHeaderReader {
 };
 
 Result<GreyImage> ReadPgm(const std::string& path) {
-  std::string data;
-  if (!ReadWholeFile(path, &data)) return Result<GreyImage>::Error("cannot open image file '" + path + "'");
+  Result<std::string> file = ReadFile(path);
+  if (!file) return Result<GreyImage>::Error("image: " + file.error());
+  const std::string& data = file.value();
   auto fail = [&path](const std::string& what) { return Result<GreyImage>::Error("image '" + path + "': " + what); };
-  if (data.size() < 2 || data[0] != 'P' || (data[1] != '5' && data[1] != '2'))
+  if (data.size() < 3 || data[0] != 'P' || (data[1] != '5' && data[1] != '2') ||
+      !(IsSpace(data[2]) || data[2] == '#'))
     return fail("not a PGM file (expected magic number P5 or P2); only PGM images are supported");
   const bool binary = data[1] == '5';
   PgmHeaderReader reader(data);
   reader.Advance();
   reader.Advance();
+  using Token = PgmHeaderReader::Token;
   long width = 0, height = 0, maxval = 0;
   constexpr long kMaxSide = 1L << 20;
-  if (!reader.ReadUnsigned(kMaxSide, &width) || !reader.ReadUnsigned(kMaxSide, &height))
+  if (reader.ReadUnsigned(kMaxSide, &width) != Token::kOk || reader.ReadUnsigned(kMaxSide, &height) != Token::kOk)
     return fail("bad or missing width/height in the PGM header");
   if (width <= 0 || height <= 0) return fail("width and height must be > 0");
   if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > OccupancyGrid::kMaxCells)
     return fail("image too large (" + std::to_string(width) + " x " + std::to_string(height) + ")");
-  if (!reader.ReadUnsigned(65535, &maxval) || maxval <= 0) return fail("bad or missing maxval in the PGM header (1..65535)");
+  if (reader.ReadUnsigned(65535, &maxval) != Token::kOk || maxval <= 0)
+    return fail("bad or missing maxval in the PGM header (1..65535)");
 
   GreyImage img;
   img.width = static_cast<int>(width);
   img.height = static_cast<int>(height);
   img.maxval = static_cast<int>(maxval);
   const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  img.pixels.resize(count);
+  const std::string size_text = std::to_string(width) + " x " + std::to_string(height);
   if (binary) {
-    // Exactly one white-space byte separates the header from the raster.
+    // Exactly one white-space byte separates the header from the raster. Bytes after the
+    // raster are ignored, as netpbm and map_server do (map_saver ends its files with a newline).
     std::size_t pos = reader.pos();
-    if (pos >= data.size() || !std::isspace(static_cast<unsigned char>(data[pos])))
-      return fail("missing white space after the PGM header");
+    if (pos >= data.size() || !IsSpace(data[pos])) return fail("missing white space after the PGM header");
     ++pos;
     const std::size_t bytes_per_pixel = maxval > 255 ? 2 : 1;
     const std::size_t need = count * bytes_per_pixel;
     if (data.size() - pos < need)
       return fail("truncated raster: " + std::to_string(data.size() - pos) + " bytes, expected " +
-                  std::to_string(need) + " for " + std::to_string(width) + " x " + std::to_string(height));
+                  std::to_string(need) + " for " + size_text);
+    img.pixels.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
       std::uint16_t v;
       if (bytes_per_pixel == 1) {
@@ -128,13 +143,22 @@ Result<GreyImage> ReadPgm(const std::string& path) {
       img.pixels[i] = v;
     }
   } else {
+    // Each value takes at least one digit and one separator: a file too short for that is
+    // rejected before the pixels are allocated.
+    if (reader.remaining() < 2 * count - 1)
+      return fail("truncated ASCII raster: " + std::to_string(reader.remaining()) + " bytes cannot hold " +
+                  std::to_string(count) + " values for " + size_text);
+    img.pixels.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
       long v = 0;
-      if (!reader.ReadUnsigned(65535, &v))
-        return fail("truncated or non-numeric ASCII raster at pixel " + std::to_string(i) + " of " + std::to_string(count));
+      const Token t = reader.ReadUnsigned(65535, &v);
+      const std::string where = " at pixel " + std::to_string(i) + " of " + std::to_string(count);
+      if (t == Token::kTooLarge) return fail("pixel value over 65535" + where);
+      if (t != Token::kOk) return fail("truncated or non-numeric ASCII raster" + where);
       if (v > maxval) return fail("pixel value " + std::to_string(v) + " exceeds maxval " + std::to_string(maxval));
       img.pixels[i] = static_cast<std::uint16_t>(v);
     }
+    if (!reader.AtEnd()) return fail("data after the last of the " + std::to_string(count) + " ASCII pixel values");
   }
   return Result<GreyImage>::Ok(std::move(img));
 }
@@ -164,15 +188,31 @@ Result<OccupancyGrid> LoadRosMap(const std::string& yaml_path) {
   auto fail = [&yaml_path](const std::string& what) {
     return Result<OccupancyGrid>::Error("map '" + yaml_path + "': " + what);
   };
-  std::string text;
-  if (!ReadWholeFile(yaml_path, &text)) return fail("cannot open the file (does it exist?)");
+  Result<std::string> text = ReadFile(yaml_path);
+  if (!text) return Result<OccupancyGrid>::Error("map: " + text.error());
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text.value());
+    if (documents.size() > 1) return fail("holds " + std::to_string(documents.size()) + " YAML documents, expected one");
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     return fail(std::string("not valid YAML: ") + e.what());
   }
   if (!root.IsMap()) return fail("expected a YAML mapping with the keys image, resolution, origin");
+  {
+    // A misspelt optional key ("negat") would otherwise be ignored and its default used, and
+    // of a repeated key yaml-cpp returns the first: both are errors.
+    static const std::set<std::string> kKeys = {"image",           "resolution",  "origin", "negate",
+                                                "occupied_thresh", "free_thresh", "mode"};
+    std::set<std::string> seen;
+    for (const auto& kv : root) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      if (!kKeys.count(key))
+        return fail("unknown key '" + key +
+                    "' (the keys are image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
+      if (!seen.insert(key).second) return fail("key '" + key + "' given twice");
+    }
+  }
 
   std::string why;
   for (const char* key : {"image", "resolution", "origin"}) {
@@ -244,7 +284,12 @@ Result<OccupancyGrid> LoadRosMap(const std::string& yaml_path) {
 Status SaveRosMap(const OccupancyGrid& grid, const std::string& yaml_path) {
   if (grid.empty()) return Status::Error("SaveRosMap('" + yaml_path + "'): the grid is empty");
   const std::string pgm_path = ReplaceExtension(yaml_path, ".pgm");
+  if (pgm_path == yaml_path)
+    return Status::Error("SaveRosMap('" + yaml_path + "'): the YAML file's name must not end in .pgm, which is the image's");
   const std::string pgm_name = pgm_path.substr(pgm_path.find_last_of('/') == std::string::npos ? 0 : pgm_path.find_last_of('/') + 1);
+  // The name double-quoted, so that any file name (with '#', ': ', '[' ...) reads back as itself.
+  YAML::Emitter quoted_name;
+  quoted_name << YAML::DoubleQuoted << pgm_name;
 
   std::string raster(grid.size(), '\0');
   for (int row = 0; row < grid.height(); ++row) {
@@ -271,7 +316,7 @@ Status SaveRosMap(const OccupancyGrid& grid, const std::string& yaml_path) {
     if (!out) return Status::Error("SaveRosMap: cannot write '" + yaml_path + "'");
     std::ostringstream os;
     os.precision(17);
-    os << "image: " << pgm_name << "\n"
+    os << "image: " << quoted_name.c_str() << "\n"
        << "mode: trinary\n"
        << "resolution: " << grid.resolution() << "\n"
        << "origin: [" << grid.origin().x() << ", " << grid.origin().y() << ", " << grid.origin().theta() << "]\n"
@@ -286,8 +331,10 @@ Status SaveRosMap(const OccupancyGrid& grid, const std::string& yaml_path) {
 
 Result<OccupancyGrid> LoadMap(const std::string& path, double moving_ai_resolution_m) {
   const std::string suffix = ".map";
-  const bool moving_ai =
-      path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  const bool moving_ai = path.size() >= suffix.size() &&
+                         std::equal(suffix.begin(), suffix.end(), path.end() - suffix.size(), [](char a, char b) {
+                           return a == std::tolower(static_cast<unsigned char>(b));
+                         });
   return moving_ai ? LoadMovingAiMap(path, moving_ai_resolution_m) : LoadRosMap(path);
 }
 
@@ -296,21 +343,24 @@ Result<OccupancyGrid> LoadMovingAiMap(const std::string& path, double resolution
     return Result<OccupancyGrid>::Error("Moving AI map '" + path + "': " + what);
   };
   if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) return fail("resolution_m must be finite and > 0");
-  std::string text;
-  if (!ReadWholeFile(path, &text)) return fail("cannot open the file (does it exist?)");
+  Result<std::string> file = ReadFile(path);
+  if (!file) return Result<OccupancyGrid>::Error("Moving AI map: " + file.error());
+  const std::string& text = file.value();
   std::istringstream in(text);
   std::string word;
   long width = -1, height = -1;
-  bool have_type = false;
-  // Header: "type X", "height N", "width N" in any order, then "map".
+  std::set<std::string> seen;
+  // Header: "type octile", "height N", "width N" in any order, each once, then "map".
   while (true) {
     if (!(in >> word)) return fail("truncated header (expected 'type', 'height', 'width', 'map')");
     if (word == "map") break;
     std::string value;
     if (!(in >> value)) return fail("header key '" + word + "' has no value");
+    if (word != "type" && word != "height" && word != "width") return fail("unknown header key '" + word + "'");
+    if (!seen.insert(word).second) return fail("header key '" + word + "' given twice");
     if (word == "type") {
-      have_type = true;
-    } else if (word == "height" || word == "width") {
+      if (value != "octile") return fail("header 'type' must be octile, got '" + value + "'");
+    } else {
       long v = -1;
       try {
         std::size_t used = 0;
@@ -321,18 +371,24 @@ Result<OccupancyGrid> LoadMovingAiMap(const std::string& path, double resolution
       }
       if (v <= 0 || v > (1L << 20)) return fail("header '" + word + "' must be a positive integer, got '" + value + "'");
       (word == "height" ? height : width) = v;
-    } else {
-      return fail("unknown header key '" + word + "'");
     }
   }
-  if (!have_type) return fail("missing header 'type'");
+  if (!seen.count("type")) return fail("missing header 'type'");
   if (width < 0 || height < 0) return fail("missing header 'width' or 'height'");
   if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > OccupancyGrid::kMaxCells)
     return fail("map too large");
 
-  OccupancyGrid grid(static_cast<int>(width), static_cast<int>(height), resolution_m);
   std::string line;
-  std::getline(in, line);  // rest of the "map" line
+  std::getline(in, line);  // the rest of the "map" line
+  if (!std::all_of(line.begin(), line.end(), IsSpace)) return fail("text after 'map' on its line");
+  // The rows need width + 1 bytes each but the last: a file too short for them is rejected
+  // before the grid is allocated.
+  const std::size_t rest = text.size() - std::min(text.size(), static_cast<std::size_t>(in.tellg()));
+  const std::size_t need = static_cast<std::size_t>(height) * static_cast<std::size_t>(width + 1) - 1;
+  if (rest < need)
+    return fail("truncated: " + std::to_string(rest) + " bytes after the header, " + std::to_string(height) +
+                " rows of " + std::to_string(width) + " need at least " + std::to_string(need));
+  OccupancyGrid grid(static_cast<int>(width), static_cast<int>(height), resolution_m);
   for (long row = 0; row < height; ++row) {
     if (!std::getline(in, line)) return fail("truncated: " + std::to_string(row) + " rows, expected " + std::to_string(height));
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -351,6 +407,9 @@ Result<OccupancyGrid> LoadMovingAiMap(const std::string& path, double resolution
       grid.Set(static_cast<int>(x), y, s);
     }
   }
+  const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!std::all_of(tail.begin(), tail.end(), IsSpace))
+    return fail("text after the " + std::to_string(height) + " rows the header gives (is 'height' too small?)");
   return Result<OccupancyGrid>::Ok(std::move(grid));
 }
 

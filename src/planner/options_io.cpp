@@ -1,11 +1,10 @@
 // PlannerOptions <-> YAML. One list of fields per options struct (the Visit* functions) serves
 // both reading and writing, so the two cannot drift apart, and reading rejects every key that
 // is not in the list.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -14,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rteb/core/file_io.hpp"
 #include "rteb/planner/planner.hpp"
 
 namespace rteb {
@@ -45,7 +45,18 @@ class Reader {
       return Fail(key, "must be finite, got '" + Text(node_[key]) + "'");
     v = x;
   }
-  void operator()(const char* key, int& v) { Convert(key, &v, "an integer"); }
+  // Integers are read in base 10 only: yaml-cpp's own conversion would read "010" as octal 8.
+  void operator()(const char* key, int& v) {
+    const YAML::Node n = Take(key);
+    if (!n || !error_->empty()) return;
+    const std::string text = n.IsScalar() ? n.Scalar() : std::string();
+    const char* first = text.c_str() + (!text.empty() && text[0] == '+' ? 1 : 0);
+    const char* last = text.c_str() + text.size();
+    int x = 0;
+    const auto [end, ec] = std::from_chars(first, last, x, 10);
+    if (text.empty() || ec != std::errc() || end != last) return Fail(key, "must be an integer, got '" + Text(n) + "'");
+    v = x;
+  }
   void operator()(const char* key, bool& v) { Convert(key, &v, "true or false"); }
   void operator()(const char* key, std::string& v) {
     const YAML::Node n = Take(key);
@@ -78,13 +89,19 @@ class Reader {
     visit(inner);
     inner.CheckUnknownKeys();
   }
-  // Any key of the mapping no field asked for.
+  // Any key of the mapping no field asked for, and any key given twice (of which yaml-cpp
+  // would return the first and drop the rest).
   void CheckUnknownKeys() {
     if (!error_->empty()) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
       if (!taken_.count(key)) {
         *error_ = "unknown option '" + Name(key.c_str()) + "'";
+        return;
+      }
+      if (!seen.insert(key).second) {
+        *error_ = "option '" + Name(key.c_str()) + "' given twice";
         return;
       }
     }
@@ -137,8 +154,10 @@ class Writer {
   explicit Writer(YAML::Emitter* out) : out_(out) {}
   void operator()(const char* key, double v, bool = false) {
     *out_ << YAML::Key << key << YAML::Value;
-    if (std::isinf(v)) {
-      *out_ << ".inf";
+    if (std::isnan(v)) {
+      *out_ << ".nan";
+    } else if (std::isinf(v)) {
+      *out_ << (v > 0 ? ".inf" : "-.inf");
     } else {
       *out_ << ShortestRoundTrip(v);
     }
@@ -371,7 +390,9 @@ Result<PlannerOptions> ParsePlannerOptions(const std::string& yaml_text, const s
   auto fail = [&source](const std::string& what) { return Result<PlannerOptions>::Error("options '" + source + "': " + what); };
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (documents.size() > 1) return fail("holds " + std::to_string(documents.size()) + " YAML documents, expected one");
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     return fail(std::string("not valid YAML: ") + e.what());
   }
@@ -389,10 +410,9 @@ Result<PlannerOptions> ParsePlannerOptions(const std::string& yaml_text, const s
 }
 
 Result<PlannerOptions> LoadPlannerOptions(const std::string& yaml_path) {
-  std::ifstream in(yaml_path, std::ios::binary);
-  if (!in) return Result<PlannerOptions>::Error("options '" + yaml_path + "': cannot open the file (does it exist?)");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return ParsePlannerOptions(text, yaml_path);
+  Result<std::string> text = ReadFile(yaml_path);
+  if (!text) return Result<PlannerOptions>::Error("options: " + text.error());
+  return ParsePlannerOptions(text.value(), yaml_path);
 }
 
 std::string PlannerOptionsToYaml(const PlannerOptions& options) {

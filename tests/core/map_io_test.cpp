@@ -1,5 +1,6 @@
 #include "rteb/core/map_io.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
@@ -194,7 +195,7 @@ TEST(LoadRosMap, MissingImage) {
   std::string y = GoodYaml();
   y.replace(y.find("image: ") + 7, y.find('\n') - 7, "nowhere.pgm");
   const std::string yaml = WriteMap(y);
-  ExpectError(LoadRosMap(yaml), yaml, "cannot open image file");
+  ExpectError(LoadRosMap(yaml), yaml, "image: cannot open");
   ExpectError(LoadRosMap(yaml), yaml, "nowhere.pgm");
 }
 
@@ -246,11 +247,77 @@ TEST(LoadRosMap, BinaryGarbageNeverCrashes) {
   ExpectError(LoadRosMap(not_pgm), not_pgm, "only PGM images are supported");
 }
 
+TEST(LoadRosMap, DirectoriesAreErrorsNotExceptions) {
+  const std::string folder = TmpPath("folder.yaml");
+  std::filesystem::create_directories(folder);
+  ExpectError(LoadRosMap(folder), folder, "it is a directory");
+  // An image key naming a folder (a typo such as "image: .").
+  const std::string yaml = WriteMap("image: .\nresolution: 0.5\norigin: [0, 0, 0]\n");
+  ExpectError(LoadRosMap(yaml), yaml, "it is a directory");
+}
+
+TEST(LoadRosMap, UnknownRepeatedKeysAndExtraDocumentsAreErrors) {
+  std::string y = GoodYaml();
+  ExpectError(LoadRosMap(WriteMap(y + "negat: 1\n")), "map.yaml", "unknown key 'negat'");
+  ExpectError(LoadRosMap(WriteMap(y + "resolution: 0.05\n")), "map.yaml", "key 'resolution' given twice");
+  ExpectError(LoadRosMap(WriteMap(y + "---\n" + y)), "map.yaml", "holds 2 YAML documents");
+  const Result<OccupancyGrid> with_mode = LoadRosMap(WriteMap(y + "mode: trinary\n"));
+  EXPECT_TRUE(with_mode.ok()) << with_mode.error();
+}
+
+TEST(LoadRosMap, RasterMustMatchTheHeaderExactly) {
+  // Binary: bytes after the raster are ignored (map_saver ends its files with a newline).
+  const Result<OccupancyGrid> trailing = LoadRosMap(WriteMap(GoodYaml(), SmallPgm() + "\n"));
+  ASSERT_TRUE(trailing.ok()) << trailing.error();
+  // ASCII: a number must end at white space, and nothing may follow the last pixel.
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P2\n2 1\n255\n0 3.5\n")), "map.yaml", "at pixel 1");
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P2\n3 1\n255\n254 0 254 77\n")), "map.yaml", "data after the last");
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P2\n2 1\n255\n0 70000\n")), "map.yaml", "over 65535 at pixel 1");
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P53 2\n255\n123456\n")), "map.yaml", "only PGM images");
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P5\n4x 3\n255\n")), "map.yaml", "width/height");
+  // Comments and any white space between ASCII values are fine.
+  const Result<OccupancyGrid> ascii = LoadRosMap(WriteMap(GoodYaml(), "P2 # c\n2 1\n255\n0\n\t254  \n# end\n"));
+  ASSERT_TRUE(ascii.ok()) << ascii.error();
+  EXPECT_EQ(ascii.value().At(0, 0), CellState::kOccupied);
+  EXPECT_EQ(ascii.value().At(1, 0), CellState::kFree);
+}
+
+TEST(LoadRosMap, HugeHeaderOnTinyFileFailsBeforeAllocating) {
+  // 16384 x 16384 16-bit pixels would be 512 MB; the check comes before any allocation.
+  std::string tiny = "P5\n16384 16384\n65535\n";
+  tiny += std::string(2, '\0');
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), tiny)), "map.yaml", "truncated raster: 2 bytes");
+  ExpectError(LoadRosMap(WriteMap(GoodYaml(), "P2\n16384 16384\n255\n0 0 0\n")), "map.yaml",
+              "truncated ASCII raster");
+}
+
 TEST(SaveRosMap, RejectsEmptyAndUnwritable) {
   EXPECT_FALSE(SaveRosMap(OccupancyGrid(), TmpPath("empty.yaml")).ok());
   const Status s = SaveRosMap(OccupancyGrid(3, 3, 0.1), kTmp + "/no/such/folder/map.yaml");
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("cannot write"), std::string::npos);
+}
+
+TEST(SaveRosMap, AnyFileNameRoundTrips) {
+  OccupancyGrid g(3, 2, 0.1, Pose2(1.0, 2.0, 0.5));
+  g.Set(2, 1, CellState::kOccupied);
+  g.Set(0, 0, CellState::kUnknown);
+  for (const std::string name : {"map #1", "[m]", "{m}", "@m", "%m", "*m", "&m", "!m", "m: x", "- m", "'m", "|m",
+                                 ">m", "m\"q", "m\\b", "ünïcode"}) {
+    const std::string path = TmpPath(name + ".yaml");
+    ASSERT_TRUE(SaveRosMap(g, path).ok()) << name;
+    const Result<OccupancyGrid> back = LoadRosMap(path);
+    ASSERT_TRUE(back.ok()) << name << ": " << back.error();
+    EXPECT_TRUE(back.value() == g) << name;
+  }
+}
+
+TEST(SaveRosMap, RefusesAYamlPathThatIsTheImagePath) {
+  const std::string path = TmpPath("x.pgm");
+  const Status s = SaveRosMap(OccupancyGrid(3, 3, 0.1), path);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("must not end in .pgm"), std::string::npos) << s.message();
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(SaveRosMap, RandomGridsRoundTrip) {
@@ -297,8 +364,9 @@ TEST(LoadMap, PicksTheFormatByTheFileName) {
   const Result<OccupancyGrid> b = LoadMap(ros);
   ASSERT_TRUE(b.ok()) << b.error();
   EXPECT_TRUE(b.value() == g);
-  // A missing .map file is reported by the Moving AI reader.
+  // A missing .map file is reported by the Moving AI reader, whatever the suffix's case.
   ExpectError(LoadMap(TmpPath("none.map")), "none.map", "Moving AI map");
+  ExpectError(LoadMap(TmpPath("none.MAP")), "none.MAP", "Moving AI map");
 }
 
 TEST(LoadMovingAiMap, Errors) {
@@ -315,6 +383,14 @@ TEST(LoadMovingAiMap, Errors) {
   check("type octile\nheight 1\nwidth 2\nmap\n.?\n", "unknown terrain character");
   check("type octile\nheight 1\ndepth 2\nmap\n", "unknown header key 'depth'");
   check("", "truncated header");
+  check("type octile\nheight 1\nwidth 2\nmap\n..\nextra\n...\n", "text after the 1 rows");
+  check("type octile\nheight 1\nheight 2\nwidth 2\nmap\n..\n", "header key 'height' given twice");
+  check("type foo\nheight 1\nwidth 2\nmap\n..\n", "'type' must be octile");
+  check("type octile\nheight 1\nwidth 2\nmap extra\n..\n", "text after 'map'");
+  check("type octile\nheight 16384\nwidth 16384\nmap\n", "truncated: 0 bytes after the header");
+  const std::string folder = TmpPath("folder.map");
+  std::filesystem::create_directories(folder);
+  ExpectError(LoadMovingAiMap(folder), folder, "it is a directory");
   ExpectError(LoadMovingAiMap(TmpPath("none.map")), "none.map", "cannot open");
   const std::string path = TmpPath("ok.map");
   WriteFile(path, "type octile\nheight 1\nwidth 1\nmap\n.\n");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -122,6 +123,40 @@ TEST(PlannerOptions, YamlRoundTripAndErrors) {
   EXPECT_FALSE(missing.ok());
   EXPECT_NE(missing.error().find("cannot open"), std::string::npos);
   EXPECT_TRUE(ParsePlannerOptions("").ok());  // an empty file keeps every default
+}
+
+TEST(PlannerOptions, YamlRejectsRepeatsAndReadsIntegersInBaseTen) {
+  auto error_of = [](const std::string& text) {
+    const Result<PlannerOptions> r = ParsePlannerOptions(text, "test.yaml");
+    EXPECT_FALSE(r.ok()) << text;
+    return r.ok() ? std::string() : r.error();
+  };
+  // yaml-cpp keeps both copies of a repeated key and returns the first: the second is an error,
+  // not silently dropped.
+  EXPECT_NE(error_of("teb:\n  dt_ref_s: 0.3\nteb:\n  max_samples: 7\n").find("option 'teb' given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("teb:\n  max_samples: 7\n  max_samples: 9\n").find("'teb.max_samples' given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("frame_id: odom\n---\nframe_id: base\n").find("holds 2 YAML documents"), std::string::npos);
+  // A leading zero is not octal (YAML 1.2), and the integer must be all digits.
+  const Result<PlannerOptions> leading_zero = ParsePlannerOptions("teb:\n  max_samples: 010\n");
+  ASSERT_TRUE(leading_zero.ok()) << leading_zero.error();
+  EXPECT_EQ(leading_zero.value().teb.max_samples, 10);
+  const Result<PlannerOptions> plus = ParsePlannerOptions("teb:\n  max_samples: +90\n");
+  ASSERT_TRUE(plus.ok()) << plus.error();
+  EXPECT_EQ(plus.value().teb.max_samples, 90);
+  EXPECT_NE(error_of("teb:\n  max_samples: 0x10\n").find("must be an integer, got '0x10'"), std::string::npos);
+  EXPECT_NE(error_of("teb:\n  max_samples: 99999999999\n").find("must be an integer"), std::string::npos);
+  EXPECT_NE(error_of("teb:\n  max_samples: [1]\n").find("must be an integer"), std::string::npos);
+  // Infinities keep their sign in the YAML written (a negative one fails IsValid, but a dump of
+  // options that are being diagnosed must still say what they hold).
+  PlannerOptions negative;
+  negative.distance_map.max_distance_m = -std::numeric_limits<double>::infinity();
+  EXPECT_NE(PlannerOptionsToYaml(negative).find("max_distance_m: -.inf"), std::string::npos);
+  // A folder given as the options file is an error value, not an exception.
+  const Result<PlannerOptions> folder = LoadPlannerOptions(RTEB_TEST_TMP_DIR);
+  ASSERT_FALSE(folder.ok());
+  EXPECT_NE(folder.error().find("it is a directory"), std::string::npos) << folder.error();
 }
 
 TEST(Planner, OpenSpaceStraightRouteWithoutRecovery) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "rteb/core/collision.hpp"
+#include "rteb/core/file_io.hpp"
 #include "rteb/core/map_io.hpp"
 #include "text.hpp"
 
@@ -32,8 +33,9 @@ Result<Pose2> ParsePose(const std::string& text) {
 
 Result<std::vector<std::pair<Pose2, Pose2>>> ReadMrpbConfig(const std::string& path) {
   using Pairs = std::vector<std::pair<Pose2, Pose2>>;
-  std::ifstream in(path);
-  if (!in) return Result<Pairs>::Error("cannot open '" + path + "'");
+  Result<std::string> text = ReadFile(path);
+  if (!text) return Result<Pairs>::Error("MRPB config: " + text.error());
+  std::istringstream in(text.value());
   Pairs pairs;
   const std::regex line_re("name=\"(initial|goal)_pose_([xya])\"\\s+default=\"([-0-9.eE+]+)\"");
   double v[2][3] = {{0, 0, 0}, {0, 0, 0}};

@@ -23,9 +23,11 @@ class SvgWriter {
   SvgWriter(double x0_m, double y0_m, double width_m, double height_m, double px_per_m = 20.0)
       : x0_(x0_m), y0_(y0_m), w_(width_m), h_(height_m), s_(px_per_m) {}
 
-  /// Draws the cells in state `state` as merged horizontal runs.
+  /// Draws the cells in state `state` as merged horizontal runs (rectangles, or polygons when
+  /// the grid's origin is rotated).
   void Cells(const OccupancyGrid& grid, CellState state, const std::string& fill, double opacity = 1.0) {
     const double r = grid.resolution();
+    const bool rotated = grid.origin().theta() != 0.0;
     for (int y = 0; y < grid.height(); ++y) {
       int x = 0;
       while (x < grid.width()) {
@@ -35,9 +37,19 @@ class SvgWriter {
         }
         int end = x;
         while (end < grid.width() && grid.At(end, y) == state) ++end;
-        const Eigen::Vector2d a = grid.GridToWorld(Eigen::Vector2d(x, y + 1));
-        body_ << "<rect x=\"" << X(a.x()) << "\" y=\"" << Y(a.y()) << "\" width=\"" << (end - x) * r * s_
-              << "\" height=\"" << r * s_ << "\" fill=\"" << fill << "\" fill-opacity=\"" << opacity << "\"/>\n";
+        if (rotated) {
+          body_ << "<polygon points=\"";
+          for (const Eigen::Vector2d& corner : {Eigen::Vector2d(x, y), Eigen::Vector2d(end, y), Eigen::Vector2d(end, y + 1),
+                                               Eigen::Vector2d(x, y + 1)}) {
+            const Eigen::Vector2d p = grid.GridToWorld(corner);
+            body_ << X(p.x()) << "," << Y(p.y()) << " ";
+          }
+          body_ << "\" fill=\"" << fill << "\" fill-opacity=\"" << opacity << "\"/>\n";
+        } else {
+          const Eigen::Vector2d a = grid.GridToWorld(Eigen::Vector2d(x, y + 1));
+          body_ << "<rect x=\"" << X(a.x()) << "\" y=\"" << Y(a.y()) << "\" width=\"" << (end - x) * r * s_
+                << "\" height=\"" << r * s_ << "\" fill=\"" << fill << "\" fill-opacity=\"" << opacity << "\"/>\n";
+        }
         x = end;
       }
     }
@@ -99,15 +111,60 @@ class SvgWriter {
  private:
   double X(double x) const { return (x - x0_) * s_; }
   double Y(double y) const { return (y0_ + h_ - y) * s_; }
+  // Markup characters as entities; control characters that XML 1.0 forbids, and bytes that are
+  // not well-formed UTF-8, as U+FFFD.
   static std::string Escape(const std::string& s) {
+    static const char kReplacement[] = "\xEF\xBF\xBD";
     std::string out;
-    for (char c : s) {
-      if (c == '<') out += "&lt;";
-      else if (c == '>') out += "&gt;";
-      else if (c == '&') out += "&amp;";
-      else out += c;
+    std::size_t i = 0;
+    while (i < s.size()) {
+      const unsigned char c = static_cast<unsigned char>(s[i]);
+      if (c < 0x80) {
+        if (c == '<') out += "&lt;";
+        else if (c == '>') out += "&gt;";
+        else if (c == '&') out += "&amp;";
+        else if (c == '"') out += "&quot;";
+        else if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') out += kReplacement;
+        else out += static_cast<char>(c);
+        ++i;
+        continue;
+      }
+      const std::size_t length = Utf8SequenceLength(s, i);
+      if (length == 0) {
+        out += kReplacement;
+        ++i;
+      } else {
+        out.append(s, i, length);
+        i += length;
+      }
     }
     return out;
+  }
+  // The length of the well-formed UTF-8 sequence starting at s[i] (a byte >= 0x80), or 0:
+  // no overlong forms, no surrogates, nothing above U+10FFFF.
+  static std::size_t Utf8SequenceLength(const std::string& s, std::size_t i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    std::size_t length;
+    unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) {
+      length = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      length = 3;
+      if (c == 0xE0) low = 0xA0;
+      if (c == 0xED) high = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      length = 4;
+      if (c == 0xF0) low = 0x90;
+      if (c == 0xF4) high = 0x8F;
+    } else {
+      return 0;
+    }
+    if (i + length > s.size()) return 0;
+    for (std::size_t k = 1; k < length; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if (b < (k == 1 ? low : 0x80) || b > (k == 1 ? high : 0xBF)) return 0;
+    }
+    return length;
   }
 
   double x0_, y0_, w_, h_, s_;
