@@ -1,5 +1,6 @@
 #include "rteb/hal/nmea.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -282,7 +283,9 @@ class FieldReader {
       Fail(NmeaStatus::kBadField, index, "UTC time", Quote(f) + " has unreadable seconds");
       return std::nullopt;
     }
-    if (hh > 23 || mm > 59 || ss >= 61.0) {
+    // A leap second (second 60) can only be the last of a UTC day.
+    const bool leap_second_allowed = hh == 23 && mm == 59;
+    if (hh > 23 || mm > 59 || ss >= (leap_second_allowed ? 61.0 : 60.0)) {
       Fail(NmeaStatus::kOutOfRange, index, "UTC time", Quote(f) + " is not a time of day");
       return std::nullopt;
     }
@@ -305,7 +308,11 @@ class FieldReader {
     d.month = (f[2] - '0') * 10 + (f[3] - '0');
     const int yy = (f[4] - '0') * 10 + (f[5] - '0');
     d.year = yy < 80 ? 2000 + yy : 1900 + yy;
-    if (d.day < 1 || d.day > 31 || d.month < 1 || d.month > 12) {
+    static constexpr int kDaysInMonth[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    const bool leap_year = (d.year % 4 == 0 && d.year % 100 != 0) || d.year % 400 == 0;
+    const bool month_ok = d.month >= 1 && d.month <= 12;
+    const int days = month_ok ? kDaysInMonth[d.month - 1] + (d.month == 2 && leap_year ? 1 : 0) : 0;
+    if (!month_ok || d.day < 1 || d.day > days) {
       Fail(NmeaStatus::kOutOfRange, index, "date", Quote(f) + " is not a calendar date");
       return std::nullopt;
     }
@@ -326,8 +333,10 @@ class FieldReader {
     }
     const std::size_t dot = value.find('.');
     const std::size_t int_digits = dot == std::string_view::npos ? value.size() : dot;
-    const std::size_t max_degree_digits = latitude ? 2 : 3;
-    bool ok = int_digits >= 2 && int_digits <= max_degree_digits + 2;
+    // The degrees have a fixed width (dd, ddd): a coordinate missing a digit would otherwise
+    // read as a different place (807.038 as 8 deg 07' instead of 48 deg 07').
+    const std::size_t degree_digits = latitude ? 2 : 3;
+    bool ok = int_digits == degree_digits + 2;
     for (std::size_t i = 0; ok && i < int_digits; ++i) ok = IsDigit(value[i]);
     double minutes = 0.0;
     ok = ok && ParseDecimal(value.substr(int_digits - 2), &minutes);
@@ -586,13 +595,27 @@ void AppendFixed(std::string* out, const std::optional<double>& value, int decim
 
 void AppendTime(std::string* out, const std::optional<double>& seconds) {
   if (!seconds || !std::isfinite(*seconds)) return;
-  long long cs = std::llround(std::fmod(std::fmod(*seconds, 86400.0) + 86400.0, 86400.0) * 100.0);
-  cs %= 8640000;
-  AppendPadded(out, cs / 360000, 2);
-  AppendPadded(out, (cs / 6000) % 60, 2);
-  AppendPadded(out, (cs / 100) % 60, 2);
+  // A time of day [0, 86401), the leap second included, is written as itself; rounding to the
+  // centisecond never carries it into the next day (whose date the sentence does not carry).
+  // Anything else is first wrapped into [0, 86400).
+  constexpr long long kDay = 8640000;  // centiseconds
+  const double t = *seconds;
+  long long cs;
+  if (t >= 0.0 && t < 86400.0) {
+    cs = std::min(std::llround(t * 100.0), kDay - 1);
+  } else if (t >= 86400.0 && t < 86401.0) {
+    cs = std::min(std::llround(t * 100.0), kDay + 99);
+  } else {
+    cs = std::min(std::llround(std::fmod(std::fmod(t, 86400.0) + 86400.0, 86400.0) * 100.0), kDay - 1);
+  }
+  const bool leap_second = cs >= kDay;
+  const long long in_minute = leap_second ? cs - kDay + 6000 : cs % 6000;  // 60.xx in a leap second
+  const long long minutes = leap_second ? 23 * 60 + 59 : cs / 6000;
+  AppendPadded(out, minutes / 60, 2);
+  AppendPadded(out, minutes % 60, 2);
+  AppendPadded(out, in_minute / 100, 2);
   out->push_back('.');
-  AppendPadded(out, cs % 100, 2);
+  AppendPadded(out, in_minute % 100, 2);
 }
 
 void AppendCoordinate(std::string* out, const std::optional<double>& degrees, bool latitude) {

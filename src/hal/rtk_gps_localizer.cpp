@@ -107,10 +107,9 @@ RtkGpsLocalizer::RtkGpsLocalizer(const GeodeticPoint& datum, const Options& opti
     : frame_(datum), options_(CheckedOptions(options)) {}
 
 void RtkGpsLocalizer::Reset() {
-  direction_ = rteb::Direction::kForward;
   last_time_s_ = -1e300;
   last_quality_.reset();
-  last_gga_time_s_ = 0.0;
+  latest_gga_has_position_ = false;
   position_.reset();
   hdt_heading_.reset();
   course_heading_.reset();
@@ -161,7 +160,7 @@ rteb::Status RtkGpsLocalizer::AddSentence(const NmeaSentence& sentence, double r
       position_ = TimedPosition{frame_.GeodeticToEnu(point), gga->fix_quality, receive_time_s};
     }
     last_quality_ = gga->fix_quality;
-    last_gga_time_s_ = receive_time_s;
+    latest_gga_has_position_ = has_position;
   } else if (const auto* rmc = std::get_if<RmcSentence>(&sentence.message)) {
     if (!FiniteNonNegative(rmc->speed_over_ground_mps) ||
         (rmc->course_over_ground_deg && !std::isfinite(*rmc->course_over_ground_deg))) {
@@ -238,7 +237,7 @@ LocalizedPose RtkGpsLocalizer::GetPose(double now_s) const {
                                                      std::to_string(static_cast<int>(*last_quality_)) +
                                                      ") is below the required " + ToString(options_.min_fix_quality));
   }
-  if (!position_ || position_->time_s < last_gga_time_s_) {
+  if (!position_ || !latest_gga_has_position_) {
     return refuse(PoseStatus::kNoFix, "the latest GGA has no position");
   }
   out.position_time_s = position_->time_s;

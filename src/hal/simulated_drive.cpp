@@ -16,8 +16,8 @@ bool SimulatedDriveOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(speed_time_constant_s) && speed_time_constant_s >= 0.0)) {
     return fail("speed_time_constant_s must be finite and >= 0");
   }
-  if (!(std::isfinite(max_integration_step_s) && max_integration_step_s > 0.0 && max_integration_step_s <= 1.0)) {
-    return fail("max_integration_step_s must be in (0, 1]");
+  if (!(std::isfinite(max_integration_step_s) && max_integration_step_s >= 1e-6 && max_integration_step_s <= 1.0)) {
+    return fail("max_integration_step_s must be in [1e-6, 1]");
   }
   for (const auto& [value, name] : {std::pair<double, const char*>{speed_process_noise_mps, "speed_process_noise_mps"},
                                     {steering_process_noise_rad, "steering_process_noise_rad"},
@@ -77,7 +77,10 @@ rteb::Status SimulatedAckermannDrive::Step(double dt_s) {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (dt_s == 0.0) return rteb::Status::Ok();
-  const int steps = std::max(1, static_cast<int>(std::ceil(dt_s / options_.max_integration_step_s - 1e-9)));
+  // At most 1e7 steps (10 s at the smallest step allowed), counted in double so that the
+  // conversion to int cannot overflow.
+  const double wanted = std::ceil(dt_s / options_.max_integration_step_s - 1e-9);
+  const int steps = static_cast<int>(std::clamp(wanted, 1.0, 1e7));
   const double h = dt_s / steps;
   for (int i = 0; i < steps; ++i) StepLocked(h);
   return rteb::Status::Ok();

@@ -311,6 +311,69 @@ TEST(NmeaErrors, OutOfRangeValues) {
   EXPECT_EQ(StatusOf(huge), NmeaStatus::kOutOfRange);
 }
 
+TEST(NmeaErrors, LeapSecondsOnlyAtTheEndOfTheDayAndOnlyRealDates) {
+  const auto gst = [](const std::string& time) {
+    return StatusOf(Framed("GPGST," + time + ",0.006,0.023,0.020,273.6,0.023,0.020,0.031"));
+  };
+  EXPECT_EQ(gst("120060"), NmeaStatus::kOutOfRange);  // would read as 12:01:00
+  EXPECT_EQ(gst("000060.5"), NmeaStatus::kOutOfRange);
+  EXPECT_EQ(gst("235960.50"), NmeaStatus::kOk);  // the leap second
+  EXPECT_EQ(gst("235961"), NmeaStatus::kOutOfRange);
+  EXPECT_EQ(gst("235959.99"), NmeaStatus::kOk);
+  const auto rmc_date = [](const std::string& date) {
+    return StatusOf(Framed("GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4," + date + ",003.1,W"));
+  };
+  EXPECT_EQ(rmc_date("300224"), NmeaStatus::kOutOfRange);  // 30 February
+  EXPECT_EQ(rmc_date("310424"), NmeaStatus::kOutOfRange);  // 31 April
+  EXPECT_EQ(rmc_date("290223"), NmeaStatus::kOutOfRange);  // 2023 is no leap year
+  EXPECT_EQ(rmc_date("290224"), NmeaStatus::kOk);
+  EXPECT_EQ(rmc_date("290200"), NmeaStatus::kOk);  // 2000 is one (divisible by 400)
+  EXPECT_EQ(rmc_date("311224"), NmeaStatus::kOk);
+}
+
+TEST(NmeaErrors, CoordinatesNeedEveryDegreeDigit) {
+  const auto gga = [](const std::string& lat, const std::string& lon) {
+    return StatusOf(Framed("GPGGA,123519," + lat + ",N," + lon + ",E,1,08,0.9,545.4,M,46.9,M,,"));
+  };
+  // A dropped digit would otherwise read as a different place (807.038 as 8 deg 07').
+  EXPECT_EQ(gga("807.038", "01131.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("48", "01131.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("07.038", "01131.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("4807.038", "1131.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("4807.038", "31.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("48070.38", "01131.000"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("4807.038", "011310.00"), NmeaStatus::kBadField);
+  EXPECT_EQ(gga("4807", "01131"), NmeaStatus::kOk);  // no fraction is fine
+}
+
+TEST(Nmea, EncodedTimesStayOnTheirDay) {
+  const auto encoded_time = [](double utc_s) {
+    RmcSentence rmc;
+    rmc.utc_time_s = utc_s;
+    rmc.status_valid = true;
+    rmc.latitude_deg = 48.1173;
+    rmc.longitude_deg = 11.5167;
+    rmc.speed_over_ground_mps = 0.0;
+    rmc.date = NmeaDate{29, 2, 2024};
+    const std::string line = EncodeNmeaSentence(NmeaSentence{"GP", rmc});
+    const auto back = Parse<RmcSentence>(line);
+    EXPECT_EQ(back.date->day, 29);
+    return line.substr(7, 9);
+  };
+  EXPECT_EQ(encoded_time(86399.996), "235959.99");  // not 00:00 of the same date
+  EXPECT_EQ(encoded_time(86399.999999), "235959.99");
+  EXPECT_EQ(encoded_time(86400.5), "235960.50");  // a leap second is written as one
+  EXPECT_EQ(encoded_time(86400.999), "235960.99");
+  EXPECT_EQ(encoded_time(0.004), "000000.00");
+  EXPECT_EQ(encoded_time(45296.78), "123456.78");
+  EXPECT_EQ(encoded_time(86401.25), "000001.25");  // outside a day: wrapped
+  EXPECT_EQ(encoded_time(-1.0), "235959.00");
+  // The leap second reads back as itself.
+  RmcSentence leap;
+  leap.utc_time_s = 86400.5;
+  EXPECT_NEAR(*Parse<RmcSentence>(EncodeNmeaSentence(NmeaSentence{"GP", leap})).utc_time_s, 86400.5, 1e-9);
+}
+
 TEST(Nmea, IndependentOfTheCLocale) {
   // A locale with a decimal comma must not change parsing (std::from_chars ignores it). Not every
   // machine has such a locale installed; the assertion holds either way.

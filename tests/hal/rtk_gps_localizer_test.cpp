@@ -322,6 +322,35 @@ TEST(RtkGpsLocalizer, FedFromTheStreamReaderIgnoringBadSentences) {
   EXPECT_EQ(loc.GetPose(3.0).status, PoseStatus::kNoFix);
 }
 
+TEST(RtkGpsLocalizer, AGgaWithoutAPositionEndsTheFixEvenAtTheSameReceiveTime) {
+  // A driver stamps every sentence of one read with the same time; a lenient gate (rank 0)
+  // lets the positionless GGA's quality through, so only its lack of a position can refuse.
+  RtkGpsLocalizer::Options lenient;
+  lenient.min_fix_quality = GnssFixQuality::kInvalid;
+  RtkGpsLocalizer loc(kDatum, lenient);
+  Add(&loc, Gga({1, 2, 0}), 1.0);
+  Add(&loc, Hdt(90.0), 1.0);
+  ASSERT_TRUE(loc.GetPose(1.0).ok());
+  GgaSentence lost;
+  lost.fix_quality = GnssFixQuality::kInvalid;
+  Add(&loc, NmeaSentence{"GN", lost}, 1.0);
+  EXPECT_EQ(loc.GetPose(1.0).status, PoseStatus::kNoFix);
+  Add(&loc, Gga({1, 2, 0}), 1.1);
+  EXPECT_TRUE(loc.GetPose(1.1).ok());
+}
+
+TEST(RtkGpsLocalizer, ResetKeepsTheDrivingDirection) {
+  RtkGpsLocalizer loc(kDatum);
+  loc.SetDrivingDirection(Direction::kReverse);
+  Add(&loc, Gga({0, 0, 0}), 0.0);
+  loc.Reset();
+  Add(&loc, Gga({0, 0, 0}), 1.0);
+  Add(&loc, Rmc(90.0, 0.8), 1.0);  // moving east, still reversing: facing west
+  const LocalizedPose p = loc.GetPose(1.0);
+  ASSERT_TRUE(p.ok()) << p.message;
+  EXPECT_NEAR(std::abs(p.pose_in_map.theta()), kPi, 1e-12);
+}
+
 TEST(RtkGpsLocalizer, StatusNames) {
   EXPECT_STREQ(ToString(PoseStatus::kFixQualityTooLow), "FixQualityTooLow");
   EXPECT_STREQ(ToString(HeadingSource::kCourseOverGround), "course over ground");

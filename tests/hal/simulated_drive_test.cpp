@@ -72,6 +72,11 @@ TEST(SimulatedDrive, DefaultsAreValidAndBadOptionsThrow) {
   bad = SimulatedDriveOptions();
   bad.speed_measurement_noise_mps = -0.1;
   EXPECT_FALSE(bad.IsValid(&why));
+  // A step so small that a long Step would need more integration steps than an int holds.
+  bad = SimulatedDriveOptions();
+  bad.max_integration_step_s = 1e-10;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("max_integration_step_s"), std::string::npos);
 }
 
 TEST(SimulatedDrive, AppliesTheClampedCommandAndStopsOnARejectedOne) {

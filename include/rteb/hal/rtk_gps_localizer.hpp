@@ -148,7 +148,8 @@ class RTEB_HAL_EXPORT RtkGpsLocalizer {
   const LocalEnuFrame& map_frame() const { return frame_; }
   const Options& options() const { return options_; }
 
-  /// Forgets every sentence received (keeps datum and options).
+  /// Forgets every sentence received (keeps the datum, the options and the driving direction
+  /// last set, which is not a sentence's).
   void Reset();
 
  private:
@@ -170,7 +171,9 @@ class RTEB_HAL_EXPORT RtkGpsLocalizer {
   rteb::Direction direction_ = rteb::Direction::kForward;
   double last_time_s_ = -1e300;
   std::optional<GnssFixQuality> last_quality_;
-  double last_gga_time_s_ = 0.0;
+  // Whether the latest GGA carried a position (a GGA without one, fix quality 0, means the
+  // receiver has lost it, even when it arrives with the same receive time as the last good one).
+  bool latest_gga_has_position_ = false;
   std::optional<TimedPosition> position_;  // latest GGA with a position
   std::optional<TimedHeading> hdt_heading_;
   std::optional<TimedHeading> course_heading_;
