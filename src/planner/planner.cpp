@@ -111,6 +111,18 @@ struct Planner::Impl {
   // The grid of the current cycle: the caller's (Plan with a map) or our own copy (SetMap).
   const OccupancyGrid* grid = nullptr;
   OccupancyGrid owned_grid;
+  // SetMap has given owned_grid; the distance map was last built from it (not from a map
+  // passed to Plan since), so UpdateMap may update it incrementally.
+  bool has_owned_grid = false;
+  bool distance_map_is_owned = false;
+  // Makes the distance map owned_grid's again after a Plan with the caller's map.
+  Status UseOwnedGrid() {
+    grid = &owned_grid;
+    if (distance_map_is_owned) return Status::Ok();
+    const Status built = distance_map.Build(owned_grid);
+    distance_map_is_owned = built.ok();
+    return built;
+  }
   // A recovery being followed: its local goal, and the obstacle-margin scale of its bands
   // (1 unless the recovery path passes closer than the band's margins; recovery_margin_share).
   bool holding = false;
@@ -142,6 +154,37 @@ struct Planner::Impl {
   int resumed_cycles = 0;
   // How much closer the local goal is taken after recoveries that could not reach it.
   double goal_backoff_m = 0.0;
+  // The final goal of the last cycle: a new one ends the recovery being followed.
+  bool have_final_goal = false;
+  Pose2 last_final_goal;
+  // Where along the last cycle's global path the robot was, and which path that was (its size
+  // and end poses): the same path again is scanned onwards from there, so that a path that
+  // doubles back is not taken up at its return leg.
+  std::size_t path_size = 0;
+  Pose2 path_front, path_back;
+  double path_progress_m = 0.0;
+  // Forgets the recovery being followed and everything learnt from failed ones.
+  void ForgetRecovery() {
+    holding = false;
+    margin_scale = 1.0;
+    stalled_cycles = 0;
+    resumed_cycles = 0;
+    search_pending = false;
+    goal_backoff_m = 0.0;
+  }
+  // The robot's arc length along `path` (ProjectOntoPath), never behind the last cycle's on the
+  // same path; the search runs over the path's next `horizon_m` only when the path is the same.
+  double ProgressAlong(const GlobalPath& path, const Pose2& robot) {
+    const bool same = path.size() == path_size && path.front() == path_front && path.back() == path_back;
+    const double horizon_m = 2.0 * (grid->width() + grid->height()) * grid->resolution() +
+                             std::min(options.local_goal_max_distance_m, 1e6);
+    path_progress_m = same ? ProjectOntoPath(path, robot.position(), path_progress_m, path_progress_m + horizon_m)
+                           : ProjectOntoPath(path, robot.position());
+    path_size = path.size();
+    path_front = path.front();
+    path_back = path.back();
+    return path_progress_m;
+  }
   // True when the last cycle's recovery search may be continued in this one.
   bool CanResumeSearch(bool pending, const Pose2& robot, const Pose2& local_goal) const {
     return pending && resumed_cycles < options.recovery_resume_cycles && hybrid_astar.CanResume() &&
@@ -206,12 +249,10 @@ const OccupancyGrid& Planner::local_map() const { return impl_->owned_grid; }
 void Planner::Reset() {
   impl_->teb.Reset();
   impl_->aligner.Reset();
-  impl_->holding = false;
-  impl_->margin_scale = 1.0;
-  impl_->stalled_cycles = 0;
-  impl_->resumed_cycles = 0;
-  impl_->search_pending = false;
-  impl_->goal_backoff_m = 0.0;
+  impl_->ForgetRecovery();
+  impl_->have_final_goal = false;
+  impl_->path_size = 0;
+  impl_->path_progress_m = 0.0;
 }
 
 namespace {
@@ -227,13 +268,13 @@ Status Planner::SetMap(const OccupancyGrid& local_map) {
   const Status ok = CheckMap(local_map, impl_->options.frame_id);
   if (!ok) return ok;
   impl_->owned_grid = local_map;
-  impl_->grid = &impl_->owned_grid;
-  return impl_->distance_map.Build(impl_->owned_grid);
+  impl_->has_owned_grid = true;
+  impl_->distance_map_is_owned = false;
+  return impl_->UseOwnedGrid();
 }
 
 Status Planner::UpdateMap(const std::vector<CellIndex>& now_occupied, const std::vector<CellIndex>& now_free) {
-  if (impl_->grid != &impl_->owned_grid || !impl_->distance_map.built())
-    return Status::Error("UpdateMap needs a map given with SetMap first");
+  if (!impl_->has_owned_grid) return Status::Error("UpdateMap needs a map given with SetMap first");
   for (const CellIndex& c : now_occupied)
     if (!impl_->owned_grid.InBounds(c)) return Status::Error("UpdateMap: occupied cell out of range");
   for (const CellIndex& c : now_free)
@@ -241,6 +282,8 @@ Status Planner::UpdateMap(const std::vector<CellIndex>& now_occupied, const std:
   // Free first: a cell in both lists ends occupied, as ExchangeObstacles leaves it.
   for (const CellIndex& c : now_free) impl_->owned_grid.Set(c, CellState::kFree);
   for (const CellIndex& c : now_occupied) impl_->owned_grid.Set(c, CellState::kOccupied);
+  // After a Plan with another map the distance map is that map's: build it anew from ours.
+  if (!impl_->distance_map_is_owned) return impl_->UseOwnedGrid();
   const Status s = impl_->distance_map.ExchangeObstacles(now_occupied, now_free);
   if (!s) return s;
   return impl_->distance_map.Update();
@@ -256,6 +299,7 @@ PlanResult Planner::Plan(const RobotState& state, const GlobalPath& global_path,
     return r;
   }
   impl_->grid = &local_map;
+  impl_->distance_map_is_owned = false;
   const Status built = impl_->distance_map.Build(local_map);
   if (!built) {
     PlanResult r;
@@ -268,13 +312,15 @@ PlanResult Planner::Plan(const RobotState& state, const GlobalPath& global_path,
 
 PlanResult Planner::Plan(const RobotState& state, const GlobalPath& global_path) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (impl_->grid != &impl_->owned_grid || !impl_->distance_map.built()) {
+  const bool rebuild = !impl_->distance_map_is_owned;
+  const Status ready = impl_->has_owned_grid ? impl_->UseOwnedGrid() : Status::Error("Plan without a map needs SetMap first");
+  if (!ready) {
     PlanResult r;
     r.status = PlanStatus::kInvalidInput;
-    r.message = "Plan without a map needs SetMap first";
+    r.message = ready.message();
     return r;
   }
-  return impl_->Cycle(state, global_path, t0, 0.0);
+  return impl_->Cycle(state, global_path, t0, rebuild ? MsSince(t0) : 0.0);
 }
 
 TebSummary Planner::Impl::Optimize(const RobotState& state, const Pose2& goal, const Path* initial_path,
@@ -300,7 +346,7 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   PlanResult r;
   PlanDiagnostics& d = r.diagnostics;
   d.distance_map_ms = map_ms;
-  const bool may_resume = search_pending;  // only the very next cycle may continue a search
+  bool may_resume = search_pending;  // only the very next cycle may continue a search
   search_pending = false;
   auto finish = [&](PlanStatus status, std::string message) {
     r.status = status;
@@ -318,12 +364,22 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   if (!grid->ContainsWorld(state.pose.position()))
     return finish(PlanStatus::kInvalidInput, "the robot is outside the local map");
 
-  // At the goal?
+  // A new final goal: the recovery being followed, and what failed recoveries taught, were
+  // about the old one.
   const Pose2& final_goal = path.back();
+  const double goal_tolerance = options.goal_aligner.goal_change_tolerance;
+  if (have_final_goal && (Distance(final_goal, last_final_goal) > goal_tolerance ||
+                          std::abs(AngleDiff(final_goal.theta(), last_final_goal.theta())) > goal_tolerance)) {
+    ForgetRecovery();
+    may_resume = false;
+  }
+  have_final_goal = true;
+  last_final_goal = final_goal;
+
+  // At the goal?
   if (Distance(state.pose, final_goal) <= options.goal_position_tolerance_m &&
       std::abs(AngleDiff(state.pose.theta(), final_goal.theta())) <= options.goal_heading_tolerance_rad) {
-    holding = false;
-    stalled_cycles = 0;
+    ForgetRecovery();
     return finish(PlanStatus::kGoalReached, "the goal is reached");
   }
 
@@ -357,25 +413,28 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   if (!holding) margin_scale = 1.0;
   d.obstacle_margin_scale = margin_scale;
   if (!have_goal) {
+    // Measured along the path from the robot's place on it, not from the path's start.
+    const double from_s = ProgressAlong(path, state.pose);
     double max_length = options.local_goal_max_distance_m;
     if (goal_backoff_m > 0.0) {
-      double length = 0.0;
-      const long farthest = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free, &length);
-      if (farthest >= 0 && length - goal_backoff_m >= options.local_goal_backoff_m) {
-        max_length = length - goal_backoff_m;
+      const std::optional<LocalGoal> farthest =
+          SelectLocalGoal(path, *grid, options.local_goal_margin_m, from_s, max_length, is_free);
+      if (farthest && farthest->length_m - goal_backoff_m >= options.local_goal_backoff_m) {
+        max_length = farthest->length_m - goal_backoff_m;
         d.local_goal_backoff_m = goal_backoff_m;
       } else {
         goal_backoff_m = 0.0;  // backed off as far as it goes: start again from the farthest goal
       }
     }
-    const long index = SelectLocalGoal(path, *grid, options.local_goal_margin_m, max_length, is_free);
-    if (index < 0) {
+    const std::optional<LocalGoal> chosen =
+        SelectLocalGoal(path, *grid, options.local_goal_margin_m, from_s, max_length, is_free);
+    if (!chosen) {
       d.local_goal_ms = MsSince(t_goal);
       if (!grid->ContainsWorld(path.front().position()))
         return finish(PlanStatus::kInvalidInput, "the global path does not start inside the local map");
       return finish(PlanStatus::kInfeasibleStopped, "no collision-free global-path pose inside the local map");
     }
-    local_goal = path[static_cast<std::size_t>(index)];
+    local_goal = chosen->pose;
   }
   d.local_goal = local_goal;
   d.local_goal_ms = MsSince(t_goal);

@@ -305,6 +305,95 @@ TEST(Planner, LocalGoalBacksOffWhenTheRecoveryCannotReachIt) {
   }
 }
 
+TEST(Planner, ANewGoalEndsTheRecoveryBeingFollowedAndTheBackoff) {
+  // A recovery through the wall's side opening is being followed; then the goal moves behind
+  // the robot. The next cycle plans towards the new goal, not the old recovery's.
+  const OccupancyGrid map = WallWithSideOpening();
+  Planner planner(Deterministic());
+  RobotState state;
+  state.pose = Pose2(3.0, 10.0, 0.0);
+  const GlobalPath to_old = {Pose2(3.0, 10.0, 0.0), Pose2(27.0, 10.0, 0.0)};
+  PlanResult r = planner.Plan(state, to_old, map);
+  ASSERT_EQ(r.status, PlanStatus::kRecovered) << r.BriefReport();
+  r = planner.Plan(state, to_old, map);
+  EXPECT_TRUE(r.diagnostics.holding_recovery) << r.BriefReport();
+  const GlobalPath to_new = {Pose2(3.0, 10.0, 0.0), Pose2(2.0, 3.0, kPi)};
+  r = planner.Plan(state, to_new, map);
+  EXPECT_FALSE(r.diagnostics.holding_recovery) << r.BriefReport();
+  EXPECT_LT(Distance(r.diagnostics.local_goal, Pose2(2.0, 3.0, kPi)), 0.5) << r.BriefReport();
+
+  // The backoff learnt from a goal the recovery cannot reach is forgotten with that goal.
+  OccupancyGrid box(200, 100, 0.1);
+  for (int y = 25; y < 75; ++y)
+    for (int x = 130; x < 170; ++x)
+      if (x < 133 || x >= 167 || y < 28 || y >= 72) box.Set(x, y, CellState::kOccupied);
+  PlannerOptions o = Deterministic();
+  o.hybrid_astar.max_expansions = 2000;
+  o.recovery_resume_cycles = 0;
+  Planner backing(o);
+  state.pose = Pose2(10.5, 5.0, 0.0);
+  const GlobalPath into_box = {Pose2(10.5, 5.0, 0.0), Pose2(15.5, 5.0, 0.0)};
+  ASSERT_EQ(backing.Plan(state, into_box, box).status, PlanStatus::kInfeasibleStopped);
+  ASSERT_GT(backing.Plan(state, into_box, box).diagnostics.local_goal_backoff_m, 0.0);
+  const GlobalPath elsewhere = {Pose2(10.5, 5.0, 0.0), Pose2(10.5, 8.5, kPi / 2)};
+  r = backing.Plan(state, elsewhere, box);
+  EXPECT_EQ(r.diagnostics.local_goal_backoff_m, 0.0) << r.BriefReport();
+  Planner fresh(o);
+  const PlanResult f = fresh.Plan(state, elsewhere, box);
+  EXPECT_LT(Distance(r.diagnostics.local_goal, f.diagnostics.local_goal), 1e-9) << r.BriefReport();
+}
+
+TEST(Planner, ASparseFixedPathIsFollowedFromTheRobotsPlaceOnIt) {
+  // A fixed two-pose path far beyond the window: the local goal lies on it at the window's
+  // edge, and the robot drives, instead of taking its own pose as the goal.
+  const OccupancyGrid map(100, 100, 0.1);
+  Planner planner(Deterministic());
+  RobotState state;
+  state.pose = Pose2(1.0, 5.0, 0.0);
+  const GlobalPath sparse = {Pose2(1.0, 5.0, 0.0), Pose2(50.0, 5.0, 0.0)};
+  const PlanResult r = planner.Plan(state, sparse, map);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.BriefReport();
+  EXPECT_GT(r.diagnostics.local_goal.x(), 8.5);  // near the window's edge at 10 m
+  EXPECT_GT(r.command.speed_mps, 0.0);
+
+  // local_goal_max_distance_m counts from the robot, not from the path's start: a robot in
+  // the middle of a fixed path gets a goal ahead of it.
+  PlannerOptions o = Deterministic();
+  o.local_goal_max_distance_m = 3.0;
+  Planner limited(o);
+  const OccupancyGrid wide(200, 100, 0.1);
+  const GlobalPath fixed = {Pose2(1.0, 5.0, 0.0), Pose2(19.0, 5.0, 0.0)};
+  state.pose = Pose2(10.0, 5.0, 0.0);
+  state.v_mps = 1.0;
+  const PlanResult ahead = limited.Plan(state, fixed, wide);
+  EXPECT_NEAR(ahead.diagnostics.local_goal.x(), 13.0, 0.11) << ahead.BriefReport();
+  EXPECT_GT(ahead.command.speed_mps, 0.0);
+}
+
+TEST(Planner, PlanWithAMapThenWithoutOneGoesBackToTheSetMapGrid) {
+  OccupancyGrid a(120, 120, 0.1);
+  OccupancyGrid b = a;
+  b.Set(60, 50, CellState::kOccupied);
+  Planner planner(Deterministic());
+  ASSERT_TRUE(planner.SetMap(a).ok());
+  RobotState state;
+  state.pose = Pose2(2, 5.5, 0);
+  const GlobalPath path = {Pose2(2, 5.5, 0), Pose2(11, 5.5, 0)};
+  ASSERT_NE(planner.Plan(state, path, b).status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(planner.distance_map().ObstacleDistance(60, 50), 0.0);  // b's
+  const PlanResult r = planner.Plan(state, path);
+  EXPECT_NE(r.status, PlanStatus::kInvalidInput) << r.BriefReport();
+  EXPECT_GT(planner.distance_map().ObstacleDistance(60, 50), 1.0);  // a's again
+  EXPECT_GT(r.diagnostics.distance_map_ms, 0.0);                    // rebuilt once
+  EXPECT_EQ(planner.local_map().At(60, 50), CellState::kFree);
+  // UpdateMap after a Plan with another map updates the SetMap grid.
+  ASSERT_NE(planner.Plan(state, path, b).status, PlanStatus::kInvalidInput);
+  ASSERT_TRUE(planner.UpdateMap({CellIndex{30, 30}}, {}).ok());
+  EXPECT_EQ(planner.distance_map().ObstacleDistance(30, 30), 0.0);
+  EXPECT_GT(planner.distance_map().ObstacleDistance(60, 50), 1.0);
+  EXPECT_EQ(planner.local_map().At(30, 30), CellState::kOccupied);
+}
+
 PlannerOptions ParkingOptions(bool aligner) {
   PlannerOptions o = Deterministic();
   o.goal_aligner.enabled = aligner;

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "rteb/core/angle.hpp"
 #include "rteb/core/collision.hpp"
 #include "rteb/core/footprint.hpp"
 #include "rteb/core/occupancy_grid.hpp"
@@ -109,46 +112,107 @@ class RouteFollower {
   std::size_t next_ = 0;
 };
 
-/// The paper's "variable-length feasible global path": the index of the farthest pose of
-/// `path` (walking from its start) that lies inside the local map — at least `margin_m` from
-/// its edge — and where `is_free(pose)` holds, stopping at `max_length_m` of path length.
-/// Returns -1 when no pose qualifies. The scan stops at the first pose that leaves the window,
-/// so a path that leaves and re-enters the window is cut where it first leaves; poses before
+/// The arc length along `path` (from its first pose) of the point of the polyline nearest to
+/// `position`, among the points at arc length >= `min_s_m` and <= `max_s_m`; of equally near
+/// points the first. 0 for a path of one pose.
+inline double ProjectOntoPath(const GlobalPath& path, const Eigen::Vector2d& position, double min_s_m = 0.0,
+                              double max_s_m = std::numeric_limits<double>::infinity()) {
+  double best_s = std::max(0.0, std::min(min_s_m, max_s_m));
+  double best_d2 = std::numeric_limits<double>::infinity();
+  double s = 0.0;
+  if (path.size() == 1) return 0.0;
+  for (std::size_t i = 0; i + 1 < path.size() && s <= max_s_m; ++i) {
+    const Eigen::Vector2d a = path[i].position();
+    const Eigen::Vector2d d = path[i + 1].position() - a;
+    const double length = d.norm();
+    if (s + length >= min_s_m) {
+      // The segment's part within [min_s, max_s], as a range of t in [0, 1].
+      const double t_lo = length > 0.0 ? std::clamp((min_s_m - s) / length, 0.0, 1.0) : 0.0;
+      const double t_hi = length > 0.0 ? std::clamp((max_s_m - s) / length, 0.0, 1.0) : 0.0;
+      const double t_free = length > 0.0 ? (position - a).dot(d) / (length * length) : 0.0;
+      const double t = std::clamp(t_free, t_lo, t_hi);
+      const double d2 = (a + t * d - position).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best_s = s + t * length;
+      }
+    }
+    s += length;
+  }
+  return best_s;
+}
+
+/// A local goal chosen along a global path: the pose, and its arc length along the path from
+/// the point the scan started at.
+struct LocalGoal {
+  Pose2 pose;
+  double length_m = 0.0;
+};
+
+/// The paper's "variable-length feasible global path": the farthest point of `path` that lies
+/// inside the local map — at least `margin_m` from its edge — and where `is_free(pose)` holds,
+/// scanning from arc length `from_s_m` (the robot's place along the path, ProjectOntoPath) for
+/// at most `max_length_m`. The path is scanned at the map's resolution, between its poses too,
+/// so a sparse path (two far-apart poses) gives a goal at the window's edge; headings between
+/// two poses are interpolated. Empty when no point qualifies. The scan stops where the path
+/// first leaves the window, so a path that leaves and re-enters it is cut there; points before
 /// the path first enters the window (a robot within `margin_m` of the edge) are passed over
-/// while they lie on the map, and a path that starts off the map finds nothing. When
-/// `best_length_m` is given, it receives the path length from the start to the chosen pose.
+/// while they lie on the map, and a path that starts off the map finds nothing.
 template <typename IsFree>
-long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, double margin_m, double max_length_m,
-                     const IsFree& is_free, double* best_length_m = nullptr) {
-  long best = -1;
-  double length = 0.0;
+std::optional<LocalGoal> SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, double margin_m,
+                                         double from_s_m, double max_length_m, const IsFree& is_free) {
+  std::optional<LocalGoal> best;
+  if (path.empty()) return best;
   const double margin_cells = margin_m / local_map.resolution();
+  const double step = local_map.resolution();
   auto within = [&local_map](const Eigen::Vector2d& g, double m) {
     return g.x() >= m && g.y() >= m && g.x() <= local_map.width() - m && g.y() <= local_map.height() - m;
   };
   bool entered = false;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (i > 0) length += Distance(path[i - 1], path[i]);
-    if (length > max_length_m) break;
-    const Eigen::Vector2d g = local_map.WorldToGrid(path[i].position());
-    if (!within(g, margin_cells)) {
-      if (entered || !within(g, 0.0)) break;
-      continue;  // still in the edge band the path starts in
-    }
+  // One candidate; false when the scan ends there.
+  auto consider = [&](const Pose2& pose, double length) {
+    if (length > max_length_m) return false;
+    const Eigen::Vector2d g = local_map.WorldToGrid(pose.position());
+    if (!within(g, margin_cells)) return !entered && within(g, 0.0);  // still in the edge band it starts in
     entered = true;
-    if (is_free(path[i])) {
-      best = static_cast<long>(i);
-      if (best_length_m) *best_length_m = length;
+    if (is_free(pose)) best = LocalGoal{pose, length};
+    return true;
+  };
+  auto between = [](const Pose2& a, const Pose2& b, double t) {
+    return Pose2(a.position() + t * (b.position() - a.position()), a.theta() + t * AngleDiff(b.theta(), a.theta()));
+  };
+  double s = 0.0;  // arc length at path[i]
+  std::size_t i = 0;
+  // The segment holding from_s, and the starting point on it.
+  while (i + 1 < path.size() && s + Distance(path[i], path[i + 1]) < from_s_m) {
+    s += Distance(path[i], path[i + 1]);
+    ++i;
+  }
+  const double first_length = i + 1 < path.size() ? Distance(path[i], path[i + 1]) : 0.0;
+  const double t0 = first_length > 0.0 ? std::clamp((from_s_m - s) / first_length, 0.0, 1.0) : 0.0;
+  const double start_s = s + t0 * first_length;
+  if (!consider(t0 > 0.0 ? between(path[i], path[i + 1], t0) : path[i], 0.0)) return best;
+  for (; i + 1 < path.size(); ++i) {
+    const double length = Distance(path[i], path[i + 1]);
+    // Samples at most a cell apart, the segment's end pose exactly; the tolerance keeps a path
+    // already sampled at the resolution to its own poses.
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step - 1e-6)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      const double at = s + t * length;
+      if (at <= start_s) continue;
+      if (!consider(k == n ? path[i + 1] : between(path[i], path[i + 1], t), at - start_s)) return best;
     }
+    s += length;
   }
   return best;
 }
 
-/// SelectLocalGoal with the exact footprint check against the local map.
-inline long SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map, const Footprint& footprint,
-                            double margin_m, double max_length_m,
-                            const CollisionPolicy& policy = CollisionPolicy()) {
-  return SelectLocalGoal(path, local_map, margin_m, max_length_m,
+/// SelectLocalGoal from the path's start with the exact footprint check against the local map.
+inline std::optional<LocalGoal> SelectLocalGoal(const GlobalPath& path, const OccupancyGrid& local_map,
+                                                const Footprint& footprint, double margin_m, double max_length_m,
+                                                const CollisionPolicy& policy = CollisionPolicy()) {
+  return SelectLocalGoal(path, local_map, margin_m, 0.0, max_length_m,
                          [&](const Pose2& p) { return !FootprintCollides(local_map, footprint, p, policy); });
 }
 

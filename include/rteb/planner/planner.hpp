@@ -268,7 +268,8 @@ class RTEB_PLANNER_EXPORT Planner {
   /// Incremental use: SetMap once (copies the grid), then UpdateMap with the cells that became
   /// occupied or free (the distance map updates only what changed), then Plan without a map.
   /// A cell in both of UpdateMap's lists ends occupied, in the grid as in the distance map
-  /// (DistanceMap::ExchangeObstacles).
+  /// (DistanceMap::ExchangeObstacles). The two uses mix: after a Plan with a map, the next Plan
+  /// without one (or UpdateMap) plans on the SetMap grid again, at the cost of one full build.
   Status SetMap(const OccupancyGrid& local_map);
   Status UpdateMap(const std::vector<CellIndex>& now_occupied, const std::vector<CellIndex>& now_free);
   PlanResult Plan(const RobotState& state, const GlobalPath& global_path);
