@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -147,8 +148,24 @@ struct Planner::Impl {
     const double floor = std::max(options.recovery_min_obstacle_dist_m / t.min_obstacle_dist_m, 1e-3);
     return std::clamp(options.recovery_margin_share * margin / t.min_obstacle_dist_m, floor, 1.0);
   }
-  // Consecutive cycles with a command slower than stall_speed_mps.
+  // Consecutive cycles with a command slower than stall_speed_mps, and the last stall_cycles
+  // commanded speeds (for a robot that dithers back and forth without getting anywhere).
   int stalled_cycles = 0;
+  std::deque<double> recent_speeds;
+  // True when the last stall_cycles commands go nowhere: their mean (the net motion) is below
+  // stall_speed_mps while none of them exceeds kDitherSpeedFactor times it (a manoeuvre that
+  // goes forwards and back again at speed is not a stall).
+  static constexpr double kDitherSpeedFactor = 2.0;
+  bool Dithering() const {
+    if (options.stall_cycles <= 0 || recent_speeds.size() < static_cast<std::size_t>(options.stall_cycles)) return false;
+    double sum = 0.0, largest = 0.0;
+    for (const double v : recent_speeds) {
+      sum += v;
+      largest = std::max(largest, std::abs(v));
+    }
+    return std::abs(sum) < options.stall_speed_mps * static_cast<double>(recent_speeds.size()) &&
+           largest < kDitherSpeedFactor * options.stall_speed_mps;
+  }
   // The last cycle's recovery search ran out of its budget; consecutive cycles that continued it.
   bool search_pending = false;
   int resumed_cycles = 0;
@@ -168,6 +185,7 @@ struct Planner::Impl {
     holding = false;
     margin_scale = 1.0;
     stalled_cycles = 0;
+    recent_speeds.clear();
     resumed_cycles = 0;
     search_pending = false;
     goal_backoff_m = 0.0;
@@ -228,6 +246,9 @@ struct Planner::Impl {
     }
     r->trajectory = teb.band().ToTrajectory();
     stalled_cycles = std::abs(r->command.speed_mps) < options.stall_speed_mps ? stalled_cycles + 1 : 0;
+    recent_speeds.push_back(r->command.speed_mps);
+    while (recent_speeds.size() > static_cast<std::size_t>(std::max(options.stall_cycles, 0))) recent_speeds.pop_front();
+    if (options.recovery_enabled && Dithering()) stalled_cycles = std::max(stalled_cycles, options.stall_cycles);
   }
   // One band optimisation; adds its cost to the diagnostics.
   TebSummary Optimize(const RobotState& state, const Pose2& goal, const Path* initial_path, PlanDiagnostics* d);
@@ -446,10 +467,12 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
     d.stalled = true;
     why_infeasible = "the robot stalled for " + std::to_string(stalled_cycles) + " cycles";
     stalled_cycles = 0;
+    recent_speeds.clear();
   } else {
     if (stalled_cycles >= options.stall_cycles) {
       teb.Reset();  // plain TEB: restart from a straight line
       stalled_cycles = 0;
+      recent_speeds.clear();
     }
     const TebSummary band = Optimize(state, local_goal, nullptr, &d);
     d.first_feasibility = band.feasibility;

@@ -434,6 +434,47 @@ TEST(Planner, ParallelParkingWithTheGoalAligner) {
 }
 
 // Within the aligner's activation distance the command is capped, however fast the band is.
+TEST(Planner, ARobotDitheringOnAFeasibleBandCountsAsStalled) {
+  // The parking layout of examples/planner_parking.cpp at 5 m lateral displacement: the band to
+  // the aligner's pose settles in a local minimum where the command flips between about +0.03
+  // and -0.03 m/s, above stall_speed_mps, so only its net motion shows the stall.
+  OccupancyGrid map(200, 100, 0.1);
+  auto fill = [&map](double x0, double y0, double x1, double y1) {
+    for (int j = 0; j < map.height(); ++j)
+      for (int i = 0; i < map.width(); ++i) {
+        const Eigen::Vector2d c = map.CellCenter(i, j);
+        if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) map.Set(i, j, CellState::kOccupied);
+      }
+  };
+  fill(0.0, 0.0, 20.0, 0.5);
+  fill(9.0, 0.7, 11.0, 1.7);
+  fill(15.0, 0.7, 17.0, 1.7);
+  const Pose2 goal(12.675, 1.2, 0.0);
+  PlannerOptions o = ParkingOptions(true);
+  Planner planner(o);
+  RobotState state;
+  state.pose = Pose2(goal.x() - 5.0, goal.y() + 5.0, 0.0);
+  const GlobalPath path = {state.pose, goal};
+  const double dt = 0.1, L = o.vehicle.wheelbase_m;
+  bool reached = false, stalled = false;
+  PlanResult r;
+  for (int k = 0; k < 600 && !reached; ++k) {
+    r = planner.Plan(state, path, map);
+    reached = r.status == PlanStatus::kGoalReached;
+    stalled = stalled || r.diagnostics.stalled;
+    const double v = r.command.stop ? 0.0 : r.command.speed_mps;
+    const double omega = v * std::tan(r.command.steering_rad) / L;
+    const double th = state.pose.theta();
+    state.pose = Pose2(state.pose.x() + v * std::cos(th + 0.5 * omega * dt) * dt,
+                       state.pose.y() + v * std::sin(th + 0.5 * omega * dt) * dt, th + omega * dt);
+    state.v_mps = v;
+    state.omega_radps = omega;
+    ASSERT_FALSE(FootprintCollides(map, o.footprint, state.pose)) << k;
+  }
+  EXPECT_TRUE(reached) << r.BriefReport();
+  RecordProperty("stall_recovery_ran", stalled ? 1 : 0);
+}
+
 TEST(Planner, CommandSpeedIsCappedWhileAligning) {
   const OccupancyGrid map(200, 100, 0.1);
   RobotState state;

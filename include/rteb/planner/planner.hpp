@@ -88,7 +88,9 @@ struct PlannerOptions {
   double brake_factor = 2.0;
   /// A robot whose commanded speed stays below stall_speed_mps for stall_cycles cycles while
   /// the goal is not reached is stalled: the band is dropped and (with recovery on) the
-  /// recovery runs even though the band passed the feasibility check.
+  /// recovery runs even though the band passed the feasibility check. With recovery on, so is
+  /// a robot that dithers: the last stall_cycles commands average below stall_speed_mps (no net
+  /// motion) while none exceeds twice it.
   double stall_speed_mps = 0.02;
   int stall_cycles = 10;
   /// While the goal aligner (when enabled) hands out its poses (within activation_distance_m of
