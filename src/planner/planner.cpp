@@ -156,6 +156,8 @@ struct Planner::Impl {
   // stall_speed_mps while none of them exceeds kDitherSpeedFactor times it (a manoeuvre that
   // goes forwards and back again at speed is not a stall).
   static constexpr double kDitherSpeedFactor = 2.0;
+  // A robot state this many times beyond the vehicle's speed (or yaw rate) limits is refused.
+  static constexpr double kImplausibleFactor = 10.0;
   bool Dithering() const {
     if (options.stall_cycles <= 0 || recent_speeds.size() < static_cast<std::size_t>(options.stall_cycles)) return false;
     double sum = 0.0, largest = 0.0;
@@ -379,6 +381,18 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   // Validate the inputs.
   if (!state.pose.IsFinite() || !std::isfinite(state.v_mps) || !std::isfinite(state.omega_radps))
     return finish(PlanStatus::kInvalidInput, "the robot state is not finite");
+  {
+    // Far beyond what the vehicle can do: a unit or sign mix-up upstream, not a robot state.
+    const double v_limit = kImplausibleFactor * std::max(options.vehicle.max_speed_mps, options.vehicle.max_reverse_speed_mps);
+    const double omega_limit = v_limit * std::tan(options.vehicle.max_steering_rad) / options.vehicle.wheelbase_m;
+    if (std::abs(state.v_mps) > v_limit || std::abs(state.omega_radps) > omega_limit) {
+      char buf[200];
+      std::snprintf(buf, sizeof(buf),
+                    "the robot state (v %.3g m/s, omega %.3g rad/s) is more than %.0f times the vehicle's limits",
+                    state.v_mps, state.omega_radps, kImplausibleFactor);
+      return finish(PlanStatus::kInvalidInput, buf);
+    }
+  }
   if (path.empty()) return finish(PlanStatus::kInvalidInput, "the global path is empty");
   for (const Pose2& p : path)
     if (!p.IsFinite()) return finish(PlanStatus::kInvalidInput, "the global path has a non-finite pose");

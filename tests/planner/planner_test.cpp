@@ -550,6 +550,18 @@ TEST(Planner, BadInputIsAStatusWithAMessage) {
   EXPECT_NE(r.message.find("not finite"), std::string::npos);
   EXPECT_TRUE(r.command.stop);
 
+  RobotState racing = state;
+  racing.v_mps = 1e6;  // a unit mix-up, not a speed
+  r = planner.Plan(racing, path, map);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("times the vehicle's limits"), std::string::npos) << r.message;
+  RobotState spinning = state;
+  spinning.omega_radps = -std::numeric_limits<double>::max();
+  EXPECT_EQ(planner.Plan(spinning, path, map).status, PlanStatus::kInvalidInput);
+  RobotState overspeed = state;
+  overspeed.v_mps = 1.2 * planner.options().vehicle.max_speed_mps;  // a little over: still planned
+  EXPECT_NE(planner.Plan(overspeed, path, map).status, PlanStatus::kInvalidInput);
+
   r = planner.Plan(state, GlobalPath(), map);
   EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
   EXPECT_NE(r.message.find("global path is empty"), std::string::npos);

@@ -256,6 +256,7 @@ class RTEB_PLANNER_EXPORT Planner {
   using Options = PlannerOptions;
 
   /// Throws std::invalid_argument when `options` are invalid (the message names the field).
+  /// A moved-from Planner may only be destroyed or assigned to.
   explicit Planner(const Options& options = Options());
   ~Planner();
   Planner(Planner&&) noexcept;
