@@ -308,11 +308,7 @@ class FieldReader {
     d.month = (f[2] - '0') * 10 + (f[3] - '0');
     const int yy = (f[4] - '0') * 10 + (f[5] - '0');
     d.year = yy < 80 ? 2000 + yy : 1900 + yy;
-    static constexpr int kDaysInMonth[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-    const bool leap_year = (d.year % 4 == 0 && d.year % 100 != 0) || d.year % 400 == 0;
-    const bool month_ok = d.month >= 1 && d.month <= 12;
-    const int days = month_ok ? kDaysInMonth[d.month - 1] + (d.month == 2 && leap_year ? 1 : 0) : 0;
-    if (!month_ok || d.day < 1 || d.day > days) {
+    if (!d.IsCalendarDate()) {
       Fail(NmeaStatus::kOutOfRange, index, "date", Quote(f) + " is not a calendar date");
       return std::nullopt;
     }

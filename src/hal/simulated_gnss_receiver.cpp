@@ -47,6 +47,28 @@ char ModeFor(GnssFixQuality q) {
   }
   return 'N';
 }
+// The date `days` days after `date` (proleptic Gregorian calendar), through a day count from
+// 1 March of year 0, where the leap day ends a year.
+NmeaDate AddDays(const NmeaDate& date, long long days) {
+  const long long y = date.month <= 2 ? date.year - 1 : date.year;
+  const long long era = (y >= 0 ? y : y - 399) / 400;
+  const long long year_of_era = y - era * 400;
+  const long long month_from_march = (date.month + 9) % 12;
+  const long long day_of_year = (153 * month_from_march + 2) / 5 + date.day - 1;
+  const long long day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
+  const long long n = era * 146097 + day_of_era + days;
+  const long long era2 = (n >= 0 ? n : n - 146096) / 146097;
+  const long long doe = n - era2 * 146097;
+  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long long mp = (5 * doy + 2) / 153;
+  NmeaDate out;
+  out.day = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
+  out.month = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
+  out.year = static_cast<int>(yoe + era2 * 400 + (out.month <= 2 ? 1 : 0));
+  return out;
+}
+
 }  // namespace
 
 bool SimulatedGnssOptions::IsValid(std::string* why) const {
@@ -99,7 +121,7 @@ bool SimulatedGnssOptions::IsValid(std::string* why) const {
   if (!(utc_time_of_day_at_zero_s >= 0.0 && utc_time_of_day_at_zero_s < 86400.0)) {
     return fail("utc_time_of_day_at_zero_s must be in [0, 86400)");
   }
-  if (date.day < 1 || date.day > 31 || date.month < 1 || date.month > 12 || date.year < 1980 || date.year > 2079) {
+  if (!date.IsCalendarDate() || date.year < 1980 || date.year > 2079) {
     return fail("date must be a calendar date in 1980..2079");
   }
   return true;
@@ -186,7 +208,10 @@ std::vector<std::string> SimulatedGnssReceiver::Sample(const rteb::Pose2& truth_
   const GnssFixQuality quality = FixQualityAt(time_s);
   const bool has_fix = quality != GnssFixQuality::kInvalid;
   const double sigma = StddevFor(quality);
-  const double utc = std::fmod(options_.utc_time_of_day_at_zero_s + time_s, 86400.0);
+  // UTC time of day, and the date it falls on: a run that crosses midnight moves to the next.
+  const double utc_since_start_day = options_.utc_time_of_day_at_zero_s + time_s;
+  const double days_passed = std::floor(utc_since_start_day / 86400.0);
+  const double utc = utc_since_start_day - 86400.0 * days_passed;
 
   std::optional<double> latitude, longitude, ellipsoidal_height;
   if (has_fix) {
@@ -238,7 +263,7 @@ std::vector<std::string> SimulatedGnssReceiver::Sample(const rteb::Pose2& truth_
     rmc.longitude_deg = longitude;
     rmc.speed_over_ground_mps = speed;
     rmc.course_over_ground_deg = course;
-    rmc.date = options_.date;
+    rmc.date = AddDays(options_.date, static_cast<long long>(days_passed));
     rmc.mode = ModeFor(quality);
     emit(rmc);
   }

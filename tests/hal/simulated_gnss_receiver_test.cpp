@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -51,6 +52,10 @@ TEST(SimulatedGnss, DefaultsAreValidAndBadOptionsThrow) {
   bad = SimulatedGnssOptions();
   bad.talker = "gp";
   EXPECT_FALSE(bad.IsValid(&why));
+  bad = SimulatedGnssOptions();
+  bad.date = NmeaDate{31, 4, 2024};  // 31 April
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("date"), std::string::npos);
 }
 
 TEST(SimulatedGnss, EmitsEveryConfiguredSentenceWithValidChecksums) {
@@ -82,6 +87,35 @@ TEST(SimulatedGnss, EmitsEveryConfiguredSentenceWithValidChecksums) {
   o.dual_antenna = false;
   SimulatedGnssReceiver fewer(o);
   EXPECT_EQ(fewer.Sample(Pose2(), 0.0).size(), 3u);
+}
+
+TEST(SimulatedGnss, TheDateMovesOnAtMidnight) {
+  auto date_and_time_at = [](const NmeaDate& start_date, double time_s) {
+    SimulatedGnssOptions o;
+    o.utc_time_of_day_at_zero_s = 86399.0;
+    o.date = start_date;
+    SimulatedGnssReceiver rx(o);
+    const auto results = ParseAll(rx.Sample(Pose2(0, 0, 0), time_s));
+    EXPECT_TRUE(results.size() > 1 && results[1].ok());
+    const auto& rmc = std::get<RmcSentence>(results[1].sentence->message);
+    return std::make_pair(*rmc.date, *rmc.utc_time_s);
+  };
+  auto [before, t_before] = date_and_time_at(NmeaDate{28, 2, 2024}, 0.5);
+  EXPECT_EQ(before.day, 28);
+  EXPECT_NEAR(t_before, 86399.5, 0.006);
+  auto [leap_day, t_after] = date_and_time_at(NmeaDate{28, 2, 2024}, 2.0);
+  EXPECT_EQ(leap_day.day, 29);  // 2024 is a leap year
+  EXPECT_EQ(leap_day.month, 2);
+  EXPECT_NEAR(t_after, 1.0, 0.006);
+  auto [march, t_march] = date_and_time_at(NmeaDate{28, 2, 2023}, 2.0);
+  EXPECT_EQ(march.day, 1);
+  EXPECT_EQ(march.month, 3);
+  auto [new_year, t_new_year] = date_and_time_at(NmeaDate{31, 12, 2024}, 86400.0 + 2.0);
+  EXPECT_EQ(new_year.day, 2);
+  EXPECT_EQ(new_year.month, 1);
+  EXPECT_EQ(new_year.year, 2025);
+  (void)t_march;
+  (void)t_new_year;
 }
 
 TEST(SimulatedGnss, NoiseFreeReceiverAndLocaliserRecoverTheTruthWithALeverArm) {

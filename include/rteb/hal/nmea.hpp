@@ -43,6 +43,15 @@ struct NmeaDate {
   int day = 1;    ///< 1..31
   int month = 1;  ///< 1..12
   int year = 2000;  ///< four digits; two-digit years yy map to 2000 + yy when yy < 80, else 1900 + yy.
+
+  /// True for a day that exists in the Gregorian calendar (no 30 February, 29 February only in
+  /// leap years).
+  bool IsCalendarDate() const {
+    static constexpr int kDaysInMonth[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (month < 1 || month > 12 || day < 1) return false;
+    const bool leap_year = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+    return day <= kDaysInMonth[month - 1] + (month == 2 && leap_year ? 1 : 0);
+  }
 };
 
 /// GGA: position fix data. Latitude and longitude are geodetic WGS-84 degrees (north and east

@@ -72,7 +72,8 @@ struct SimulatedGnssOptions {
   double geoid_separation_m = 47.0;
   /// Age of corrections reported with DGPS/RTK fixes, seconds (>= 0).
   double age_of_corrections_s = 1.0;
-  /// UTC seconds of day at `Sample` time 0 ([0, 86400)), and the date in RMC.
+  /// UTC seconds of day at `Sample` time 0 ([0, 86400)), and the date in RMC on that day (a run
+  /// that passes midnight reports the days after it).
   double utc_time_of_day_at_zero_s = 36000.0;
   NmeaDate date{1, 6, 2024};
   /// Seed of the noise generator.
