@@ -4,6 +4,7 @@
 //
 //   rteb_map_info MAP [MAP...]
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -12,16 +13,28 @@
 #include "scenario.hpp"
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: rteb_map_info MAP.yaml|MAP.map [...] (Moving AI maps at 0.1 m a cell)\n";
   if (argc < 2) {
-    std::fprintf(stderr, "usage: rteb_map_info MAP.yaml|MAP.map [...]\n");
+    std::fputs(usage, stderr);
     return 2;
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage, stdout);
+      return 0;
+    }
+    if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "rteb_map_info: unknown option '%s'\n%s", a.c_str(), usage);
+      return 2;
+    }
   }
   std::printf("rteb %s\n", rteb::kVersion);
   const rteb::Footprint body = rteb::Footprint::Hunter2();
   int failures = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string path = argv[i];
-    rteb::Result<rteb::OccupancyGrid> map = rteb::LoadMap(path);
+    rteb::Result<rteb::OccupancyGrid> map = rteb::LoadMap(path, rteb::sim::kMovingAiCellM);
     if (!map) {
       std::fprintf(stderr, "error: %s\n", map.error().c_str());
       ++failures;
@@ -36,6 +49,10 @@ int main(int argc, char** argv) {
                 100.0 * g.Count(rteb::CellState::kUnknown) / g.size());
     const std::string config = path.substr(0, path.find_last_of('/') + 1) + "config.txt";
     const auto read = rteb::sim::ReadMrpbConfig(config);
+    if (!read && std::ifstream(config).good()) {  // a config.txt that is there but malformed
+      std::fprintf(stderr, "error: %s\n", read.error().c_str());
+      ++failures;
+    }
     const std::vector<std::pair<rteb::Pose2, rteb::Pose2>> pairs =
         read ? read.value() : std::vector<std::pair<rteb::Pose2, rteb::Pose2>>();
     for (std::size_t k = 0; k < pairs.size(); ++k) {

@@ -47,8 +47,9 @@ int main(int argc, char** argv) {
   rteb::sim::SimOptions sim;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    // The argument after a flag, or null when there is none.
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    // The argument after a flag, or null when there is none or it is empty (an unset shell
+    // variable, not a value).
+    auto value = [&]() -> const char* { return i + 1 < argc && argv[i + 1][0] != '\0' ? argv[++i] : nullptr; };
     const char* v = nullptr;
     double d = 0.0;
     if (a == "--world") {
@@ -141,6 +142,7 @@ int main(int argc, char** argv) {
   if (!json_path.empty()) {
     std::ofstream out(json_path, std::ios::trunc);
     out << rteb::sim::RunToJson(world.value(), planner_name, run) << "\n";
+    out.close();  // a write error may show only when the buffer is flushed
     if (!out) {
       std::fprintf(stderr, "rteb_sim: cannot write '%s'\n", json_path.c_str());
       rc = 1;

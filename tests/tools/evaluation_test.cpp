@@ -89,7 +89,8 @@ void ExpectConsistent(const EvalRunResult& r, const EvalConfig& config, const Ex
     EXPECT_GE(m.distance_m, r.straight_line_m - config.sim.goal_position_tolerance_m - 1e-9);
     EXPECT_LE(Distance(r.driven.back(), world.goal()), config.sim.goal_position_tolerance_m);
     if (std::isfinite(r.reference_length_m)) {
-      EXPECT_NEAR(r.path_ratio, r.reference_length_m / m.distance_m, 1e-12);
+      // The rest of the way to the exact goal counts as driven.
+      EXPECT_NEAR(r.path_ratio, r.reference_length_m / (m.distance_m + m.final_position_error_m), 1e-12);
     }
   } else {
     EXPECT_FALSE(std::isfinite(r.path_ratio));
@@ -158,6 +159,17 @@ TEST(EvalArguments, ExperimentLayouts) {
   EXPECT_NE(ga.jobs[0].sim_seed, ga.jobs[2].sim_seed);
   EXPECT_EQ(ga.jobs[0].sim_seed, ga.jobs[1].sim_seed);  // RTEB and TEB paired
 
+  // A subset keeps the paper's scenario names; other displacements are named by their value,
+  // and densities by as many decimals as tell them apart.
+  ExperimentPlan subset = PrepareOrDie(ParseOrDie({"--experiment", "goal-alignment", "--scenarios", "4.0,2.25"}));
+  ASSERT_EQ(subset.scenarios.size(), 2u);
+  EXPECT_EQ(subset.scenarios[0].name, "S5");
+  EXPECT_EQ(subset.scenarios[1].name, "L2.25");
+  ExperimentPlan close = PrepareOrDie(ParseOrDie({"--experiment", "density", "--scenarios", "0.2,0.204", "--runs", "1"}));
+  ASSERT_EQ(close.scenarios.size(), 2u);
+  EXPECT_EQ(close.scenarios[0].name, "20 %");
+  EXPECT_EQ(close.scenarios[1].name, "20.4 %");
+
   ExperimentPlan d = PrepareOrDie(ParseOrDie({"--experiment", "density", "--scenarios", "20", "--runs", "2"}));
   ASSERT_EQ(d.scenarios.size(), 1u);
   EXPECT_EQ(d.scenarios[0].name, "20 %");
@@ -167,6 +179,45 @@ TEST(EvalArguments, ExperimentLayouts) {
   EXPECT_EQ(d.jobs.size(), 4u);
   EXPECT_EQ(d.jobs[2].run, 2);
   EXPECT_EQ(d.jobs[2].sim_seed, d.cases[1].world_seed);
+}
+
+TEST(MrpbConfig, ATestMissingALineIsAnErrorNotAShift) {
+  const fs::path dir = TempDir("mrpb_config");
+  const std::string block1 =
+      "# Test 1\n<arg name=\"initial_pose_x\" default=\"1\"/>\n<arg name=\"initial_pose_y\" default=\"2\"/>\n"
+      "<arg name=\"initial_pose_a\" default=\"0\"/>\n<arg name=\"goal_pose_x\" default=\"3\"/>\n"
+      "<arg name=\"goal_pose_y\" default=\"4\"/>\n";
+  const std::string goal_a = "<arg name=\"goal_pose_a\" default=\"1.5\"/>\n";
+  const std::string block2 =
+      "# Test 2\n<arg name=\"initial_pose_x\" default=\"5\"/>\n<arg name=\"initial_pose_y\" default=\"6\"/>\n"
+      "<arg name=\"initial_pose_a\" default=\"0\"/>\n<arg name=\"goal_pose_x\" default=\"7\"/>\n"
+      "<arg name=\"goal_pose_y\" default=\"8\"/>\n" + goal_a;
+  auto read = [&dir](const std::string& text) {
+    std::ofstream(dir / "config.txt", std::ios::trunc) << text;
+    return ReadMrpbConfig((dir / "config.txt").string());
+  };
+  const auto good = read(block1 + goal_a + block2);
+  ASSERT_TRUE(good.ok()) << good.error();
+  ASSERT_EQ(good.value().size(), 2u);
+  EXPECT_DOUBLE_EQ(good.value()[1].first.x(), 5.0);
+  const auto shifted = read(block1 + block2);  // test 1 lacks goal_pose_a
+  ASSERT_FALSE(shifted.ok());
+  EXPECT_NE(shifted.error().find("test 1: initial_pose_x given twice; missing goal_pose_a"), std::string::npos)
+      << shifted.error();
+  const auto cut = read(block1);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().find("incomplete, missing goal_pose_a"), std::string::npos) << cut.error();
+  const auto garbled = read(block1 + "<arg name=\"goal_pose_a\" default=\"1,5\"/>\n");
+  ASSERT_FALSE(garbled.ok());
+  EXPECT_NE(garbled.error().find("'1,5' is not a number"), std::string::npos) << garbled.error();
+  // A map test number must be a whole number.
+  const std::string maze = std::string(RTEB_DATA_DIR) + "/maps/mrpb/maze/map.yaml";
+  for (const char* bad : {":1.9", ":1e10", ":0"}) {
+    const Result<World> w = MakeWorld("map:" + maze + bad, 1);
+    ASSERT_FALSE(w.ok()) << bad;
+    EXPECT_NE(w.error().find("whole number"), std::string::npos) << w.error();
+  }
+  EXPECT_TRUE(MakeWorld("map:" + maze + ":1", 1).ok());
 }
 
 TEST(EvalArguments, BadInputsAreErrorsThatNameTheProblem) {
@@ -188,13 +239,21 @@ TEST(EvalArguments, BadInputsAreErrorsThatNameTheProblem) {
     const Result<ExperimentPlan> p = PrepareExperiment(ParseOrDie(args));
     return p ? std::string() : p.error();
   };
-  EXPECT_NE(prepare_error({"--experiment", "density", "--scenarios", "0.9"}).find("outside"), std::string::npos);
+  // Scenario values are checked with the arguments: a bad one is a usage error (exit 2).
+  EXPECT_NE(error({"--experiment", "density", "--scenarios", "0.9"}).find("outside"), std::string::npos);
   // A scenario given twice would pool its runs twice and overwrite its own pictures.
-  EXPECT_NE(prepare_error({"--experiment", "density", "--scenarios", "30,0.3"}).find("twice"), std::string::npos);
-  EXPECT_NE(prepare_error({"--experiment", "goal-alignment", "--scenarios", "2.5,2.501"}).find("twice"),
-            std::string::npos);
-  EXPECT_NE(prepare_error({"--experiment", "density", "--scenarios", "0.3,0.30004"}).find("twice"), std::string::npos);
-  EXPECT_NE(prepare_error({"--experiment", "narrow-gap", "--scenarios", "0,0"}).find("twice"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "density", "--scenarios", "30,0.3"}).find("twice"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "goal-alignment", "--scenarios", "2.5,2.501"}).find("twice"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "density", "--scenarios", "0.3,0.30004"}).find("twice"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "narrow-gap", "--scenarios", "0,0"}).find("twice"), std::string::npos);
+  // Empty values (an unset shell variable) are missing values, not defaults.
+  EXPECT_NE(error({"--experiment", "density", "--scenarios", ""}).find("--scenarios needs"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "density", "--out", ""}).find("--out needs"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "density", "--planner", ""}).find("--planner needs"), std::string::npos);
+  EXPECT_NE(error({"--experiment", "maps", "--maps", ""}).find("empty map file name"), std::string::npos);
+  // Two entries for the same map and test.
+  const std::string maze = std::string(RTEB_DATA_DIR) + "/maps/mrpb/maze/map.yaml:1";
+  EXPECT_NE(prepare_error({"--experiment", "maps", "--maps", maze, maze}).find("given twice"), std::string::npos);
   EXPECT_NE(prepare_error({"--experiment", "maps", "--maps", "/nonexistent/map.yaml"}).find("cannot be read"),
             std::string::npos);
   // An explicit test whose goal is blocked for the footprint (rteb_map_info reports it BLOCKED).

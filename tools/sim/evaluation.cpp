@@ -49,6 +49,13 @@ std::string Fixed(double v, int precision) {
   return buf;
 }
 
+// A setting as given (10, 2.5, 0.3), without trailing zeros.
+std::string Shortest(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
@@ -248,14 +255,52 @@ std::string EvalUsage() {
          "see docs/evaluation.md\n";
 }
 
+// The experiment's scenario values: the lateral displacements (m) of goal alignment, the
+// densities (fractions; values over 1 are percent) or the narrow-gap pairs, the defaults when
+// --scenarios is not given; an error for a value out of range or given twice. Empty for maps.
+Result<std::vector<double>> ScenarioValues(const EvalConfig& config) {
+  using R = Result<std::vector<double>>;
+  std::vector<double> values = config.scenarios;
+  switch (config.experiment) {
+    case Experiment::kGoalAlignment:
+      if (values.empty()) values = {2.0, 2.5, 3.0, 3.5, 4.0};
+      for (double lateral : values)
+        if (!(lateral >= 0.5 && lateral <= 10.0))
+          return R::Error("--scenarios: lateral displacement " + Fixed(lateral, 2) + " m is outside [0.5, 10] m");
+      if (!AllDifferent(values, 0.01)) return R::Error("--scenarios: a lateral displacement is given twice");
+      break;
+    case Experiment::kDensity:
+      if (values.empty()) values = {0.2, 0.3, 0.4, 0.5};
+      for (double& d : values) {
+        const double given = d;
+        if (d > 1.0) d /= 100.0;  // given in percent
+        if (!(d >= 0.0 && d <= 0.6)) return R::Error("--scenarios: density " + Fixed(given, 2) + " is outside [0, 0.6] (or 0..60 %)");
+      }
+      if (!AllDifferent(values, 1e-4)) return R::Error("--scenarios: a density is given twice");
+      break;
+    case Experiment::kNarrowGap:
+      if (values.empty()) values = {0, 1, 2, 3};
+      for (double v : values)
+        if (v != std::floor(v) || v < 0 || v > 3) return R::Error("--scenarios: narrow-gap pairs are 0, 1, 2 or 3");
+      if (!AllDifferent(values, 1.0)) return R::Error("--scenarios: a narrow-gap pair is given twice");
+      break;
+    case Experiment::kMaps:
+      values.clear();
+      break;
+  }
+  return R::Ok(values);
+}
+
 Result<EvalConfig> ParseEvalArguments(const std::vector<std::string>& args) {
   using R = Result<EvalConfig>;
   EvalConfig c;
   bool have_experiment = false, have_maps = false, have_scenarios = false, have_worlds = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    // The flag's value: absent when the next argument is another flag or empty ("" from a
+    // shell variable that was never set is a mistake, not a value).
     auto value = [&](std::string* out) {
-      if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) return false;
+      if (i + 1 >= args.size() || args[i + 1].empty() || args[i + 1].rfind("--", 0) == 0) return false;
       *out = args[++i];
       return true;
     };
@@ -304,7 +349,10 @@ Result<EvalConfig> ParseEvalArguments(const std::vector<std::string>& args) {
         return R::Error("--svg: '" + v + "' is not none, first or all");
       }
     } else if (a == "--maps") {
-      while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) c.maps.push_back(args[++i]);
+      while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) {
+        if (args[i + 1].empty()) return R::Error("--maps: an empty map file name");
+        c.maps.push_back(args[++i]);
+      }
       if (c.maps.empty()) return R::Error("--maps needs at least one map file");
       have_maps = true;
     } else if (a == "--scenarios") {
@@ -352,6 +400,8 @@ Result<EvalConfig> ParseEvalArguments(const std::vector<std::string>& args) {
   if (have_scenarios && c.experiment == Experiment::kMaps)
     return R::Error("--scenarios does not apply to --experiment maps (use --maps FILE:TEST)");
   if (have_worlds && c.experiment != Experiment::kNarrowGap) return R::Error("--worlds is only for --experiment narrow-gap");
+  const Result<std::vector<double>> scenarios = ScenarioValues(c);
+  if (!scenarios) return R::Error(scenarios.error());
   return R::Ok(c);
 }
 
@@ -402,6 +452,8 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
     }
   }
   const int n_planners = static_cast<int>(plan.planners.size());
+  const Result<std::vector<double>> scenario_values = ScenarioValues(config);
+  if (!scenario_values) return R::Error(scenario_values.error());
 
   // Adds a case whose world comes from `spec`; strict: an unusable start/goal is an error.
   auto add_case = [&](int scenario, const std::string& spec, std::uint32_t world_seed, bool strict,
@@ -432,14 +484,15 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
 
   switch (config.experiment) {
     case Experiment::kGoalAlignment: {
-      std::vector<double> laterals = config.scenarios;
-      if (laterals.empty()) laterals = {2.0, 2.5, 3.0, 3.5, 4.0};
-      if (!AllDifferent(laterals, 0.01)) return R::Error("--scenarios: a lateral displacement is given twice");
+      const std::vector<double>& laterals = scenario_values.value();
       for (std::size_t i = 0; i < laterals.size(); ++i) {
         const double lateral = laterals[i];
-        if (!(lateral >= 0.5 && lateral <= 10.0))
-          return R::Error("--scenarios: lateral displacement " + Fixed(lateral, 2) + " m is outside [0.5, 10] m");
-        plan.scenarios.push_back({"S" + std::to_string(i + 1), "lateral " + Fixed(lateral, 1) + " m"});
+        // The paper's scenarios keep their names (S1 = 2.0 m ... S5 = 4.0 m) in any subset.
+        const double paper_index = (lateral - 2.0) / 0.5 + 1.0;
+        const bool paper = std::abs(paper_index - std::round(paper_index)) < 1e-9 && paper_index > 0.5 && paper_index < 5.5;
+        const std::string label =
+            paper ? "S" + std::to_string(static_cast<int>(std::round(paper_index))) : "L" + Fixed(lateral, 2);
+        plan.scenarios.push_back({label, "lateral " + Fixed(lateral, paper ? 1 : 2) + " m"});
         const Status s = add_case(static_cast<int>(i), "parking:" + Fixed(lateral, 2), seed, true, "");
         if (!s) return R::Error(s.message());
         add_jobs(static_cast<int>(plan.cases.size()) - 1, 1, runs, seed);
@@ -447,17 +500,13 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
       break;
     }
     case Experiment::kDensity: {
-      std::vector<double> densities = config.scenarios;
-      if (densities.empty()) densities = {0.2, 0.3, 0.4, 0.5};
-      for (double& d : densities)
-        if (d > 1.0) d /= 100.0;  // given in percent
-      if (!AllDifferent(densities, 1e-4)) return R::Error("--scenarios: a density is given twice");
+      const std::vector<double>& densities = scenario_values.value();
       for (std::size_t i = 0; i < densities.size(); ++i) {
         const double density = densities[i];
-        if (!(density >= 0.0 && density <= 0.6))
-          return R::Error("--scenarios: density " + Fixed(config.scenarios.empty() ? density : config.scenarios[i], 2) +
-                          " is outside [0, 0.6] (or 0..60 %)");
-        plan.scenarios.push_back({Fixed(100.0 * density, 0) + " %", "density " + Fixed(100.0 * density, 0) + " %"});
+        // As many decimals as tell the densities apart (20 %, 20.4 %).
+        char percent[32];
+        std::snprintf(percent, sizeof(percent), "%.4g %%", 100.0 * density);
+        plan.scenarios.push_back({percent, std::string("density ") + percent});
         // Each run is a different world (seed + run - 1) with the same noise seed.
         for (int r = 1; r <= runs; ++r) {
           const std::uint32_t world_seed = seed + static_cast<std::uint32_t>(r - 1);
@@ -470,13 +519,7 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
     }
     case Experiment::kNarrowGap: {
       std::vector<int> pairs;
-      if (config.scenarios.empty()) pairs = {0, 1, 2, 3};
-      for (double v : config.scenarios) {
-        if (v != std::floor(v) || v < 0 || v > 3) return R::Error("--scenarios: narrow-gap pairs are 0, 1, 2 or 3");
-        pairs.push_back(static_cast<int>(v));
-      }
-      if (!AllDifferent(std::vector<double>(pairs.begin(), pairs.end()), 1.0))
-        return R::Error("--scenarios: a narrow-gap pair is given twice");
+      for (double v : scenario_values.value()) pairs.push_back(static_cast<int>(v));
       plan.scenarios.push_back({"narrow gaps", std::to_string(config.narrow_worlds) + " worlds x " +
                                                    std::to_string(pairs.size()) + " start/goal pairs x " +
                                                    std::to_string(runs) + " runs"});
@@ -526,7 +569,14 @@ Result<ExperimentPlan> PrepareExperiment(const EvalConfig& config) {
           last = static_cast<int>(pairs.value().size());
         }
         for (int t = first; t <= last; ++t) {
-          plan.scenarios.push_back({label + " #" + std::to_string(t), file + ", test " + std::to_string(t)});
+          // One scenario a label: the same test twice, or two maps whose names give the same
+          // label, would pool their runs and write their pictures over each other.
+          const std::string scenario = label + " #" + std::to_string(t);
+          for (const auto& existing : plan.scenarios)
+            if (existing.name == scenario)
+              return R::Error("--maps: '" + scenario + "' is given twice (the same map and test, or two maps named '" +
+                              label + "')");
+          plan.scenarios.push_back({scenario, file + ", test " + std::to_string(t)});
           const Status s = add_case(static_cast<int>(plan.scenarios.size()) - 1, "map:" + file + ":" + std::to_string(t),
                                     seed, test != 0, "map_" + label + "_test" + std::to_string(t));
           if (!s) return R::Error(s.message());
@@ -630,11 +680,18 @@ EvalRunResult RunEvalJob(const ExperimentPlan& plan, int job_index, const SimOpt
   for (const CycleRecord& cycle : record.cycles) r.plan_ms.push_back(cycle.plan_ms);
   r.driven = record.driven;
   r.last_message = record.last_message;
-  if (r.metrics.success && c.reference.ok && r.metrics.distance_m > 0.0)
-    r.path_ratio = c.reference.length_m / r.metrics.distance_m;
+  // The reference ends at the exact goal, a successful run within the tolerance of it: the
+  // rest of the way (the final position error) is added to what was driven, so that stopping
+  // short does not make the run look shorter than the reference.
+  const double driven_to_goal = r.metrics.distance_m + r.metrics.final_position_error_m;
+  if (r.metrics.success && c.reference.ok && driven_to_goal > 0.0) r.path_ratio = c.reference.length_m / driven_to_goal;
   if (!svg_path.empty()) {
     const std::string title = c.world.name + " / " + PlannerLabel(r.planner) + " / run " + std::to_string(r.run);
-    if (WriteRunSvg(c.world, record, options.footprint, title, svg_path)) r.svg_path = svg_path;
+    if (WriteRunSvg(c.world, record, options.footprint, title, svg_path)) {
+      r.svg_path = svg_path;
+    } else {
+      r.svg_error = "cannot write the picture '" + svg_path + "'";
+    }
   }
   record.cycles.clear();
   r.json = WithExtraFields(RunToJson(c.world, r.planner, record), r, plan.experiment);
@@ -786,8 +843,8 @@ std::string ResultsMarkdown(const EvalConfig& config, const ExperimentPlan& plan
   for (std::size_t p = 0; p < plan.planners.size(); ++p)
     md << (p ? ", " : "") << PlannerLabel(plan.planners[p])
        << (plan.planners[p] == "teb" ? " (recovery off)" : " (recovery on)");
-  md << ". Seed " << config.seed << ", control " << Fixed(config.sim.control_rate_hz, 0) << " Hz, time limit "
-     << Fixed(config.sim.time_limit_s, 0) << " s, sensor range " << Fixed(config.sim.sensor_range_m, 1) << " m, "
+  md << ". Seed " << config.seed << ", control " << Shortest(config.sim.control_rate_hz) << " Hz, time limit "
+     << Shortest(config.sim.time_limit_s) << " s, sensor range " << Fixed(config.sim.sensor_range_m, 1) << " m, "
      << (config.sim.use_gnss ? "simulated RTK-GPS" : "true pose") << ", goal tolerance "
      << Fixed(config.sim.goal_position_tolerance_m, 2) << " m / " << Fixed(config.sim.goal_heading_tolerance_rad, 2)
      << " rad.\n\n";
@@ -1006,6 +1063,7 @@ int RunEvaluationCli(const std::vector<std::string>& args, const std::atomic<boo
     }
   }
   jsonl.flush();
+  bool write_error = !jsonl;
 
   // The first case of every scenario (for --svg first).
   std::vector<int> first_case(plan.scenarios.size(), -1);
@@ -1018,7 +1076,6 @@ int RunEvaluationCli(const std::vector<std::string>& args, const std::atomic<boo
   std::vector<char> finished(plan.jobs.size(), 0);
   std::mutex mutex;
   int done = 0, failed = 0;
-  bool write_error = false;
   Progress progress("runs", n_jobs, config.progress);
   ParallelFor(
       n_jobs, config.jobs,
@@ -1048,6 +1105,10 @@ int RunEvaluationCli(const std::vector<std::string>& args, const std::atomic<boo
         jsonl << r.json << "\n";
         jsonl.flush();
         if (!jsonl) write_error = true;
+        if (!r.svg_error.empty()) {
+          std::fprintf(stderr, "rteb_eval: %s\n", r.svg_error.c_str());
+          write_error = true;
+        }
         if (Failed(r)) ++failed;
         job_results[static_cast<std::size_t>(i)] = std::move(r);
         finished[static_cast<std::size_t>(i)] = 1;

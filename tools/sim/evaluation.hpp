@@ -179,6 +179,8 @@ struct EvalRunResult {
   std::string last_message;
   /// RunToJson's record with the fields above added.
   std::string json;
+  /// Why the run's picture could not be written (empty when it was, or none was asked for).
+  std::string svg_error;
   /// The SVG written for this run ("" if none).
   std::string svg_path;
 };

@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <regex>
@@ -37,9 +38,22 @@ Result<std::vector<std::pair<Pose2, Pose2>>> ReadMrpbConfig(const std::string& p
   if (!text) return Result<Pairs>::Error("MRPB config: " + text.error());
   std::istringstream in(text.value());
   Pairs pairs;
-  const std::regex line_re("name=\"(initial|goal)_pose_([xya])\"\\s+default=\"([-0-9.eE+]+)\"");
+  const std::regex line_re("name=\"(initial|goal)_pose_([xya])\"\\s+default=\"([^\"]*)\"");
+  const char* const names[2][3] = {{"initial_pose_x", "initial_pose_y", "initial_pose_a"},
+                                   {"goal_pose_x", "goal_pose_y", "goal_pose_a"}};
   double v[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  int seen = 0;
+  bool seen[2][3] = {{false, false, false}, {false, false, false}};
+  int seen_count = 0;
+  auto fail = [&path, &pairs](const std::string& what) {
+    return Result<Pairs>::Error("MRPB config '" + path + "', test " + std::to_string(pairs.size() + 1) + ": " + what);
+  };
+  auto missing = [&]() {
+    std::string list;
+    for (int w = 0; w < 2; ++w)
+      for (int axis = 0; axis < 3; ++axis)
+        if (!seen[w][axis]) list += (list.empty() ? "" : ", ") + std::string(names[w][axis]);
+    return list;
+  };
   std::string line;
   while (std::getline(in, line)) {
     std::smatch m;
@@ -47,13 +61,19 @@ Result<std::vector<std::pair<Pose2, Pose2>>> ReadMrpbConfig(const std::string& p
     const int which = m[1] == "initial" ? 0 : 1;
     const int axis = m[2] == "x" ? 0 : (m[2] == "y" ? 1 : 2);
     double value;
-    if (!ParseDouble(m[3], &value)) continue;
+    if (!ParseDouble(m[3], &value)) return fail(std::string(names[which][axis]) + " '" + m[3].str() + "' is not a number");
+    // A key seen again before its test is complete: the test above lacks a line.
+    if (seen[which][axis]) return fail(std::string(names[which][axis]) + " given twice; missing " + missing());
     v[which][axis] = value;
-    if (++seen == 6) {
+    seen[which][axis] = true;
+    if (++seen_count == 6) {
       pairs.emplace_back(Pose2(v[0][0], v[0][1], v[0][2]), Pose2(v[1][0], v[1][1], v[1][2]));
-      seen = 0;
+      seen_count = 0;
+      for (auto& row : seen)
+        for (bool& b : row) b = false;
     }
   }
+  if (seen_count > 0) return fail("incomplete, missing " + missing());
   return Result<Pairs>::Ok(std::move(pairs));
 }
 
@@ -84,11 +104,13 @@ Result<World> MakeWorld(const std::string& spec, std::uint32_t seed) {
     int test = 1;
     const auto last = arg.find_last_of(':');
     if (last != std::string::npos && ParseDouble(arg.substr(last + 1), &value)) {
+      if (!(value >= 1.0 && value <= 1e6 && value == std::floor(value)))
+        return fail("the test number '" + arg.substr(last + 1) + "' must be a whole number in [1, 1e6]");
       file = arg.substr(0, last);
       test = static_cast<int>(value);
     }
     if (file.empty()) return fail("expected map:FILE[:TEST]");
-    Result<OccupancyGrid> grid = LoadMap(file, 0.1);
+    Result<OccupancyGrid> grid = LoadMap(file, kMovingAiCellM);
     if (!grid) return fail(grid.error());
     const std::string config = file.substr(0, file.find_last_of('/') + 1) + "config.txt";
     const auto pairs = ReadMrpbConfig(config);

@@ -14,9 +14,13 @@ namespace rteb::sim {
 /// Parses "x,y,theta" (metres, radians).
 Result<Pose2> ParsePose(const std::string& text);
 
+/// Cell size at which the tools read Moving AI `.map` files, which carry none, metres.
+constexpr double kMovingAiCellM = 0.1;
+
 /// The start/goal pairs of an MRPB `config.txt` (launch-file lines initial_pose_x/y/a and
-/// goal_pose_x/y/a, one block per test). An unreadable file is an error; a file without
-/// complete blocks gives an empty list.
+/// goal_pose_x/y/a, one block per test). An unreadable file, a value that is not a number and a
+/// test missing a line (found where a key comes again before its test is complete, or at the
+/// end) are errors naming the test; a file without any pose lines gives an empty list.
 Result<std::vector<std::pair<Pose2, Pose2>>> ReadMrpbConfig(const std::string& path);
 
 /// Builds a world from a specification:
