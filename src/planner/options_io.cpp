@@ -227,6 +227,7 @@ void VisitFeasibility(V& v, O& o) {
   v("velocity_tolerance", o.velocity_tolerance);
   v("turning_radius_tolerance", o.turning_radius_tolerance);
   v("check_turning_radius", o.check_turning_radius);
+  v("nonholonomic_tolerance_rad", o.nonholonomic_tolerance_rad);
   v.Section("collision_policy", [&](auto& s) { VisitCollisionPolicy(s, o.collision_policy); });
 }
 

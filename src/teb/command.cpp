@@ -21,7 +21,12 @@ TebCommand ExtractCommand(const TimedElasticBand& band, const AckermannModel& mo
   c.speed_mps = std::clamp(band_speed, -model.max_reverse_speed_mps, model.max_speed_mps);
   constexpr double kStandstillMps = 1e-3;
   if (std::abs(c.speed_mps) < kStandstillMps) {
-    c.steering_rad = std::abs(c.omega_radps) < 1e-9 ? 0.0 : std::copysign(model.max_steering_rad, c.omega_radps);
+    // Steer ahead for the turn the band starts: reversing, a positive yaw rate needs a negative
+    // steering angle. A speed clamped to zero (reversing forbidden) turns nothing.
+    const double direction = band_speed < 0.0 ? -1.0 : 1.0;
+    c.steering_rad =
+        std::abs(c.omega_radps) < 1e-9 ? 0.0 : std::copysign(model.max_steering_rad, c.omega_radps * direction);
+    if (c.speed_mps != band_speed) c.omega_radps = 0.0;
   } else {
     // The band's curvature (its own speed has the command's sign and at least its size); a
     // clamped speed turns more slowly along it, not more tightly.

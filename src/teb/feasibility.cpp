@@ -13,6 +13,8 @@ namespace {
 // Absolute slack on the speed limits (m/s), so that a forbidden reverse gear tolerates
 // numerical noise but no real backward motion.
 constexpr double kSpeedSlackMps = 0.01;
+// Shorter segments are not tested for sideways motion: their direction is noise.
+constexpr double kMinNonHolonomicChordM = 0.01;
 
 FeasibilityReport Fail(FeasibilityStatus status, int segment, const std::string& why, FeasibilityReport r) {
   r.status = status;
@@ -104,6 +106,19 @@ FeasibilityReport CheckFeasibility(const TimedElasticBand& band, const Occupancy
         std::ostringstream os;
         os << "segment " << i << " turning radius " << rho << " m below " << rho_lo << " m";
         return Fail(FeasibilityStatus::kTurningRadius, i, os.str(), report);
+      }
+    }
+    const Eigen::Vector2d chord = b.position() - a.position();
+    if (chord.norm() > kMinNonHolonomicChordM) {
+      // The chord's angle from the mean heading, forwards or backwards (a reversing car's
+      // chord points against its heading).
+      const double off = std::abs(AngleDiff(std::atan2(chord.y(), chord.x()), a.theta() + 0.5 * dtheta));
+      const double sideways = std::min(off, kPi - off);
+      if (sideways > f.nonholonomic_tolerance_rad) {
+        std::ostringstream os;
+        os << "segment " << i << " moves " << sideways << " rad sideways of its heading (limit "
+           << f.nonholonomic_tolerance_rad << ")";
+        return Fail(FeasibilityStatus::kNonHolonomic, i, os.str(), report);
       }
     }
     const std::string why = SegmentCollision(band, grid, o, i, a, b, dtheta, &report);

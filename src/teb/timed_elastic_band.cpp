@@ -120,7 +120,7 @@ Status TimedElasticBand::InitFromPath(const Pose2& start, const Pose2& goal, con
       if (dts_[i] > dts_[longest]) longest = i;
     const Pose2 mid = InterpolatePose(pose(longest), pose(longest + 1), 0.5);
     InsertPose(longest + 1, {mid.x(), mid.y(), mid.theta()});
-    dts_[longest] *= 0.5;
+    dts_[longest] = std::max(0.5 * dts_[longest], o.min_dt_s);  // every interval stays >= min_dt_s
     dts_.insert(dts_.begin() + longest + 1, dts_[longest]);
   }
   return Status::Ok();
@@ -144,6 +144,8 @@ int TimedElasticBand::AutoResize(double dt_ref_s, double dt_hysteresis_s, int mi
         modified = true;
         ++changes;
       } else if (dt < dt_ref_s - dt_hysteresis_s && PoseCount() > min_samples) {
+        // The short segment is merged into a neighbour by removing one of its end poses, a cusp
+        // too: keeping cusps measured worse in closed loop (docs/teb.md, "Known limits").
         if (i + 1 < SegmentCount()) {
           // Remove pose i+1: segment i now ends at the old pose i+2.
           dts_[static_cast<std::size_t>(i) + 1] += dt;

@@ -55,6 +55,17 @@ TEST(TimedElasticBand, MinSamplesAndShortBands) {
   EXPECT_NEAR(band.pose(3).theta(), 0.6, 1e-12);
 }
 
+TEST(TimedElasticBand, SplitsForMinSamplesKeepToMinDt) {
+  // A 1 mm path split into min_samples: halving the intervals must not go below min_dt_s.
+  TebOptions o;
+  TimedElasticBand band;
+  Path path;
+  path.poses = {PathPose{Pose2(0, 0, 0), Direction::kForward}, PathPose{Pose2(0.001, 0, 0), Direction::kForward}};
+  ASSERT_TRUE(band.InitFromPath(Pose2(0, 0, 0), Pose2(0.001, 0, 0), path, o).ok());
+  ASSERT_GE(band.PoseCount(), 3);
+  for (int i = 0; i < band.SegmentCount(); ++i) EXPECT_GE(band.dt(i), o.min_dt_s) << i;
+}
+
 TEST(TimedElasticBand, AutoResizeSplitsAndMergesTowardsDtRef) {
   TebOptions o;
   TimedElasticBand band;
@@ -314,6 +325,36 @@ TEST(Feasibility, LimitsAndNonFinite) {
   EXPECT_EQ(CheckFeasibility(back, grid, o).status, FeasibilityStatus::kVelocityLimit);
 }
 
+TEST(Feasibility, SidewaysMotionWhenTheNonHolonomicCheckIsOn) {
+  // A band that crabs sideways (headings 0, moving along +y) has no speed-sign or turning-radius
+  // violation; only the non-holonomic check (off by default) finds it.
+  TebOptions o;
+  TimedElasticBand crab;
+  crab.InitStraightLine(Pose2(0, 0, 0), Pose2(6, 0, 0), o);
+  for (int i = 0; i < crab.PoseCount(); ++i) crab.set_pose(i, Pose2(0.0, 0.3 * i, 0.0));
+  const OccupancyGrid grid = Grid();
+  EXPECT_TRUE(CheckFeasibility(crab, grid, o).feasible());
+  o.feasibility.nonholonomic_tolerance_rad = 0.35;
+  const FeasibilityReport r = CheckFeasibility(crab, grid, o);
+  EXPECT_EQ(r.status, FeasibilityStatus::kNonHolonomic) << r.why;
+  EXPECT_EQ(r.segment, 0);
+  // An arc driven forwards or backwards is fine: its chord is the mean heading.
+  TimedElasticBand arc;
+  arc.InitStraightLine(Pose2(0, 0, 0), Pose2(6, 0, 0), o);
+  const double radius = 5.0, step = arc.SegmentLength(0) / radius;  // the straight band's speeds
+  for (int i = 0; i < arc.PoseCount(); ++i) {
+    const double a = step * i;
+    arc.set_pose(i, Pose2(radius * std::sin(a), radius * (1 - std::cos(a)), a));
+  }
+  EXPECT_TRUE(CheckFeasibility(arc, grid, o).feasible()) << CheckFeasibility(arc, grid, o).why;
+  TimedElasticBand back;
+  back.InitStraightLine(Pose2(3, 0, 0), Pose2(0, 0, 0), o);
+  EXPECT_TRUE(CheckFeasibility(back, grid, o).feasible());
+  TebOptions bad;
+  bad.feasibility.nonholonomic_tolerance_rad = 0.0;
+  EXPECT_FALSE(bad.feasibility.IsValid(nullptr));
+}
+
 // ---- Command ----
 
 TEST(Command, AckermannSteeringFromTheFirstSegment) {
@@ -347,6 +388,24 @@ TEST(Command, AckermannSteeringFromTheFirstSegment) {
   const double curvature = band.SegmentAngularSpeed(0) / band.SegmentSpeed(0);
   EXPECT_NEAR(capped.steering_rad, std::atan(m.wheelbase_m * curvature), 1e-12);
   EXPECT_NEAR(capped.omega_radps, curvature * m.max_speed_mps, 1e-12);
+  // At a standstill the wheels are steered ahead for the band's turn, with the sign that makes
+  // it in the band's direction: reversing, a positive yaw rate needs negative steering.
+  band.set_dt(0, 0.3);
+  band.set_pose(1, Pose2(0.0001, 0.0, 0.05));
+  const TebCommand creep = ExtractCommand(band, m);
+  EXPECT_GT(creep.speed_mps, 0.0);
+  EXPECT_NEAR(creep.steering_rad, m.max_steering_rad, 1e-12);
+  band.set_pose(1, Pose2(-0.0001, 0.0, 0.05));
+  const TebCommand creep_back = ExtractCommand(band, m);
+  EXPECT_LT(creep_back.speed_mps, 0.0);
+  EXPECT_NEAR(creep_back.steering_rad, -m.max_steering_rad, 1e-12);
+  // Reversing forbidden: the speed is clamped to zero, and so is the yaw rate at that speed.
+  AckermannModel forward_only = m;
+  forward_only.max_reverse_speed_mps = 0.0;
+  band.set_pose(1, Pose2(-0.3, 0.0, 0.05));
+  const TebCommand refused = ExtractCommand(band, forward_only);
+  EXPECT_EQ(refused.speed_mps, 0.0);
+  EXPECT_EQ(refused.omega_radps, 0.0);
   // Nothing to follow.
   EXPECT_TRUE(ExtractCommand(TimedElasticBand(), m).stop);
   band.set_dt(0, std::numeric_limits<double>::quiet_NaN());

@@ -231,7 +231,7 @@ TEST(TebOptimizer, GoalBehindNeverReversesWhenForbidden) {
     EXPECT_GE(along, -0.02) << "segment " << i;
     backwards += std::max(0.0, -along);
   }
-  EXPECT_LT(backwards, 0.1);
+  EXPECT_LT(backwards, 0.1) << s.BriefReport();
 }
 
 TEST(TebOptimizer, WallAcrossCorridorIsInfeasible) {

@@ -18,6 +18,7 @@ enum class FeasibilityStatus {
   kNonPositiveTime,  ///< A time interval is <= 0.
   kVelocityLimit,    ///< A checked segment drives faster than the speed limits (plus tolerance).
   kTurningRadius,    ///< A checked segment turns tighter than rho_min (minus tolerance).
+  kNonHolonomic,     ///< A checked segment moves sideways: its chord leaves the mean heading.
   kCollision,        ///< The footprint hits a blocking cell at a checked (interpolated) pose.
 };
 
@@ -31,6 +32,7 @@ inline const char* ToString(FeasibilityStatus s) {
     case FeasibilityStatus::kNonPositiveTime: return "non_positive_time";
     case FeasibilityStatus::kVelocityLimit: return "velocity_limit";
     case FeasibilityStatus::kTurningRadius: return "turning_radius";
+    case FeasibilityStatus::kNonHolonomic: return "non_holonomic";
     case FeasibilityStatus::kCollision: return "collision";
   }
   return "invalid";

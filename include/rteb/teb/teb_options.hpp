@@ -70,6 +70,12 @@ struct FeasibilityOptions {
   double turning_radius_tolerance = 0.05;
   /// Whether to check the turning radius at all (car-like robots: yes).
   bool check_turning_radius = true;
+  /// A segment longer than 1 cm whose chord leaves the mean of its two headings by more than
+  /// this (forwards or backwards), radians, moves sideways, which a car cannot: infeasible. The
+  /// band's non-holonomic term is soft; on an arc of a bicycle the chord is the mean heading.
+  /// In (0, pi/2]; pi/2 (the default) turns the check off: at 0.35 rad it made the planner's
+  /// recovery run twice as often in closed loop for fewer successes (docs/teb.md).
+  double nonholonomic_tolerance_rad = 1.5707963267948966;
   /// How unknown and out-of-map cells count in the footprint collision check.
   CollisionPolicy collision_policy;
 
@@ -92,6 +98,8 @@ struct FeasibilityOptions {
     if (!(std::isfinite(turning_radius_tolerance) && turning_radius_tolerance >= 0.0 &&
           turning_radius_tolerance < 1.0))
       return fail("turning_radius_tolerance must be in [0, 1)");
+    if (!(nonholonomic_tolerance_rad > 0.0 && nonholonomic_tolerance_rad <= 1.5707963267948966))
+      return fail("nonholonomic_tolerance_rad must be in (0, pi/2]");
     return true;
   }
 };
