@@ -84,6 +84,7 @@ teb:
     velocity_tolerance: 0.1
     turning_radius_tolerance: 0.05
     check_turning_radius: true
+    nonholonomic_tolerance_rad: 1.5707963267948966
     collision_policy:
       unknown_is_occupied: false
       outside_is_occupied: true

@@ -57,6 +57,12 @@ TEST(TebOptimizer, InvalidOptionsNameTheField) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("wheelbase_m"), std::string::npos) << why;
   EXPECT_THROW(TebOptimizer{o}, std::invalid_argument);
+  // A max_samples that would overflow the band's reservations is refused, not attempted.
+  o = TebOptions();
+  o.max_samples = std::numeric_limits<int>::max();
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("max_samples"), std::string::npos) << why;
+  EXPECT_THROW(TebOptimizer{o}, std::invalid_argument);
 }
 
 TEST(TebOptimizer, StraightLineIsNearTimeOptimal) {

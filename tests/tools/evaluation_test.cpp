@@ -81,6 +81,8 @@ void ExpectConsistent(const EvalRunResult& r, const EvalConfig& config, const Ex
   // The driven polyline is at least as long as the chord from the first to the last pose.
   ASSERT_FALSE(r.driven.empty());
   EXPECT_GE(m.distance_m + 1e-9, Distance(r.driven.front(), r.driven.back()));
+  // The final errors are those of the pose the run ends at, however it ends.
+  EXPECT_NEAR(m.final_position_error_m, Distance(r.driven.back(), world.goal()), 1e-9);
   if (m.success) {
     EXPECT_EQ(m.end_reason, "goal");
     EXPECT_FALSE(m.collision);

@@ -177,6 +177,9 @@ RunRecord RunClosedLoop(const World& world, const PlannerOptions& planner_option
     if (motion.collided) {
       run.driven.push_back(motion.pose);
       run.speeds.push_back(v);
+      // The final errors are those of the pose the run ends at, the colliding one.
+      m.final_position_error_m = Distance(motion.pose, world.goal());
+      m.final_heading_error_rad = std::abs(AngleDiff(motion.pose.theta(), world.goal().theta()));
       m.collision = true;
       m.end_reason = "collision";
       break;

@@ -131,8 +131,11 @@ struct TebOptions {
   double dt_hysteresis_s = 0.1;
   /// Smallest number of poses, start and goal included (TEB min_samples = 3). >= 3.
   int min_samples = 3;
-  /// Largest number of poses (TEB max_samples = 500). >= min_samples.
+  /// Largest number of poses (TEB max_samples = 500). In [min_samples, kMaxSamplesLimit].
   int max_samples = 500;
+  /// The largest max_samples allowed: a band's memory and the Ceres problem grow with it, and
+  /// INT_MAX would overflow the reservations.
+  static constexpr int kMaxSamplesLimit = 100000;
   /// Split and merge intervals towards dt_ref before every outer iteration (TEB teb_autosize).
   bool auto_resize = true;
   /// Smallest time interval the optimiser may choose, seconds (a bound on every Delta T). > 0.
@@ -250,6 +253,8 @@ struct TebOptions {
       return fail("dt_hysteresis_s must be in [0, dt_ref_s)");
     if (min_samples < 3) return fail("min_samples must be >= 3");
     if (max_samples < min_samples) return fail("max_samples must be >= min_samples");
+    if (max_samples > kMaxSamplesLimit)
+      return fail("max_samples must be <= " + std::to_string(kMaxSamplesLimit));
     if (!(finite_gt(min_dt_s, 0.0) && min_dt_s < dt_ref_s)) return fail("min_dt_s must be in (0, dt_ref_s)");
     if (!finite_gt(reinit_goal_distance_m, 0.0)) return fail("reinit_goal_distance_m must be finite and > 0");
     if (!finite_gt(reinit_goal_angle_rad, 0.0)) return fail("reinit_goal_angle_rad must be finite and > 0");
