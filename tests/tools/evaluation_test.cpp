@@ -288,6 +288,9 @@ TEST(EvalArguments, MapsSweepReportsBlockedPairsAsNotRun) {
   const std::vector<EvalAggregate> agg = Aggregate(plan, {InvalidCaseResult(plan, 0, 0)});
   EXPECT_EQ(agg[0].invalid, 1);
   EXPECT_EQ(agg[0].successes, 0);
+  // A case that never ran is no run: the rates are over the runs that ran (none here).
+  EXPECT_EQ(agg[0].runs, 0);
+  EXPECT_EQ(agg[0].success_rate, 0.0);
 }
 
 // ---------------------------------------------------------------- aggregates and writers

@@ -747,12 +747,12 @@ std::vector<EvalAggregate> Aggregate(const ExperimentPlan& plan, const std::vect
       std::vector<double> distance, time, effort, ratio, recoveries, plan_ms;
       for (const EvalRunResult& r : results) {
         if (r.scenario != static_cast<int>(s) || r.planner != planner) continue;
-        ++a.runs;
         const RunMetrics& m = r.metrics;
-        if (m.end_reason == "invalid") {
+        if (m.end_reason == "invalid") {  // never ran: not a run, so not a failed one either
           ++a.invalid;
           continue;
         }
+        ++a.runs;
         if (m.success) {
           ++a.successes;
           distance.push_back(m.distance_m);

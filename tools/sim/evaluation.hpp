@@ -207,7 +207,7 @@ struct EvalAggregate {
   int scenario = 0;
   std::string scenario_name;
   std::string planner;
-  int runs = 0;
+  int runs = 0;  ///< runs that ran: success + collision + timeout (the cases not run are `invalid`)
   int successes = 0;
   int collisions = 0;
   int timeouts = 0;  ///< time limit or stuck (both are "timeout" in RunMetrics)
