@@ -148,24 +148,27 @@ struct Planner::Impl {
     const double floor = std::max(options.recovery_min_obstacle_dist_m / t.min_obstacle_dist_m, 1e-3);
     return std::clamp(options.recovery_margin_share * margin / t.min_obstacle_dist_m, floor, 1.0);
   }
-  // Consecutive cycles with a command slower than stall_speed_mps, and the last stall_cycles
-  // commanded speeds (for a robot that dithers back and forth without getting anywhere).
-  int stalled_cycles = 0;
+  // The commanded speeds of the last stall_cycles bands followed.
   std::deque<double> recent_speeds;
-  // True when the last stall_cycles commands go nowhere: their mean (the net motion) is below
-  // stall_speed_mps while none of them exceeds kDitherSpeedFactor times it (a manoeuvre that
-  // goes forwards and back again at speed is not a stall).
+  // With recovery on, a robot also counts as stalled when its last stall_cycles commands go
+  // nowhere: their mean (the net motion) is below stall_speed_mps while none of them exceeds
+  // kDitherSpeedFactor times it (a manoeuvre that goes forwards and back again at speed is not a
+  // stall).
   static constexpr double kDitherSpeedFactor = 2.0;
   // A robot state this many times beyond the vehicle's speed (or yaw rate) limits is refused.
   static constexpr double kImplausibleFactor = 10.0;
-  bool Dithering() const {
-    if (options.stall_cycles <= 0 || recent_speeds.size() < static_cast<std::size_t>(options.stall_cycles)) return false;
+  // True when the last stall_cycles commands were all slower than stall_speed_mps, or (with
+  // recovery on) dithered.
+  bool Stalled() const {
+    if (recent_speeds.size() < static_cast<std::size_t>(options.stall_cycles)) return false;
     double sum = 0.0, largest = 0.0;
     for (const double v : recent_speeds) {
       sum += v;
       largest = std::max(largest, std::abs(v));
     }
-    return std::abs(sum) < options.stall_speed_mps * static_cast<double>(recent_speeds.size()) &&
+    if (largest < options.stall_speed_mps) return true;
+    return options.recovery_enabled &&
+           std::abs(sum) < options.stall_speed_mps * static_cast<double>(recent_speeds.size()) &&
            largest < kDitherSpeedFactor * options.stall_speed_mps;
   }
   // The last cycle's recovery search ran out of its budget; consecutive cycles that continued it.
@@ -186,7 +189,6 @@ struct Planner::Impl {
   void ForgetRecovery() {
     holding = false;
     margin_scale = 1.0;
-    stalled_cycles = 0;
     recent_speeds.clear();
     resumed_cycles = 0;
     search_pending = false;
@@ -247,10 +249,8 @@ struct Planner::Impl {
       r->command.speed_mps = capped;
     }
     r->trajectory = teb.band().ToTrajectory();
-    stalled_cycles = std::abs(r->command.speed_mps) < options.stall_speed_mps ? stalled_cycles + 1 : 0;
     recent_speeds.push_back(r->command.speed_mps);
-    while (recent_speeds.size() > static_cast<std::size_t>(std::max(options.stall_cycles, 0))) recent_speeds.pop_front();
-    if (options.recovery_enabled && Dithering()) stalled_cycles = std::max(stalled_cycles, options.stall_cycles);
+    if (recent_speeds.size() > static_cast<std::size_t>(options.stall_cycles)) recent_speeds.pop_front();
   }
   // One band optimisation; adds its cost to the diagnostics.
   TebSummary Optimize(const RobotState& state, const Pose2& goal, const Path* initial_path, PlanDiagnostics* d);
@@ -403,8 +403,7 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   // about the old one.
   const Pose2& final_goal = path.back();
   const double goal_tolerance = options.goal_aligner.goal_change_tolerance;
-  if (have_final_goal && (Distance(final_goal, last_final_goal) > goal_tolerance ||
-                          std::abs(AngleDiff(final_goal.theta(), last_final_goal.theta())) > goal_tolerance)) {
+  if (have_final_goal && !WithinTolerance(final_goal, last_final_goal, goal_tolerance, goal_tolerance)) {
     ForgetRecovery();
     may_resume = false;
   }
@@ -412,8 +411,7 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   last_final_goal = final_goal;
 
   // At the goal?
-  if (Distance(state.pose, final_goal) <= options.goal_position_tolerance_m &&
-      std::abs(AngleDiff(state.pose.theta(), final_goal.theta())) <= options.goal_heading_tolerance_rad) {
+  if (WithinTolerance(state.pose, final_goal, options.goal_position_tolerance_m, options.goal_heading_tolerance_rad)) {
     ForgetRecovery();
     return finish(PlanStatus::kGoalReached, "the goal is reached");
   }
@@ -475,19 +473,15 @@ PlanResult Planner::Impl::Cycle(const RobotState& state, const GlobalPath& path,
   d.local_goal_ms = MsSince(t_goal);
 
   // The band, unless the robot has stalled on it.
-  const bool stalled = options.recovery_enabled && stalled_cycles >= options.stall_cycles;
+  const bool robot_stalled = Stalled();
+  if (robot_stalled) recent_speeds.clear();
+  const bool stalled = options.recovery_enabled && robot_stalled;
   std::string why_infeasible;
   if (stalled) {
     d.stalled = true;
-    why_infeasible = "the robot stalled for " + std::to_string(stalled_cycles) + " cycles";
-    stalled_cycles = 0;
-    recent_speeds.clear();
+    why_infeasible = "the robot stalled for " + std::to_string(options.stall_cycles) + " cycles";
   } else {
-    if (stalled_cycles >= options.stall_cycles) {
-      teb.Reset();  // plain TEB: restart from a straight line
-      stalled_cycles = 0;
-      recent_speeds.clear();
-    }
+    if (robot_stalled) teb.Reset();  // plain TEB: restart from a straight line
     const TebSummary band = Optimize(state, local_goal, nullptr, &d);
     d.first_feasibility = band.feasibility;
     if (band.status == TebStatus::kInvalidInput) return finish(PlanStatus::kInvalidInput, "band: " + band.message);

@@ -18,10 +18,6 @@ double EstimateDt(double length_m, double dtheta_rad, double speed_limit_mps, co
 
 }  // namespace
 
-Pose2 InterpolatePose(const Pose2& a, const Pose2& b, double t) {
-  return Pose2(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()), a.theta() + t * AngleDiff(b.theta(), a.theta()));
-}
-
 Pose2 TimedElasticBand::pose(int i) const {
   const PoseState& p = poses_[static_cast<std::size_t>(i)];
   return Pose2(p[0], p[1], p[2]);

@@ -76,6 +76,17 @@ class Pose2 {
 /// Euclidean distance between two poses' positions, in metres.
 inline double Distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
+/// True when `a` lies within `position_m` of `b` and its heading within `heading_rad` of b's.
+inline bool WithinTolerance(const Pose2& a, const Pose2& b, double position_m, double heading_rad) {
+  return Distance(a, b) <= position_m && std::abs(AngleDiff(a.theta(), b.theta())) <= heading_rad;
+}
+
+/// The pose interpolated between a and b at fraction t in [0, 1]: position linear, heading along
+/// the shorter arc.
+inline Pose2 InterpolatePose(const Pose2& a, const Pose2& b, double t) {
+  return Pose2(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y()), a.theta() + t * AngleDiff(b.theta(), a.theta()));
+}
+
 inline std::ostream& operator<<(std::ostream& os, const Pose2& p) {
   return os << "(" << p.x() << ", " << p.y() << ", " << p.theta() << ")";
 }

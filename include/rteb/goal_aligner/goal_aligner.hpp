@@ -109,8 +109,8 @@ class GoalAligner {
   /// input leaves the phase unchanged and returns kInactive with the final goal.
   Decision Update(const Pose2& robot, const Pose2& final_goal) {
     if (!robot.IsFinite() || !final_goal.IsFinite()) return {Phase::kInactive, final_goal};
-    if (has_goal_ && (Distance(final_goal, goal_) > options_.goal_change_tolerance ||
-                      std::abs(AngleDiff(final_goal.theta(), goal_.theta())) > options_.goal_change_tolerance)) {
+    const double tolerance = options_.goal_change_tolerance;
+    if (has_goal_ && !WithinTolerance(final_goal, goal_, tolerance, tolerance)) {
       phase_ = Phase::kInactive;
     }
     // goal_ is the goal the current phase was entered for: it follows the final goal only while

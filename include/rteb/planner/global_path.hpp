@@ -178,9 +178,6 @@ std::optional<LocalGoal> SelectLocalGoal(const GlobalPath& path, const Occupancy
     if (is_free(pose)) best = LocalGoal{pose, length};
     return true;
   };
-  auto between = [](const Pose2& a, const Pose2& b, double t) {
-    return Pose2(a.position() + t * (b.position() - a.position()), a.theta() + t * AngleDiff(b.theta(), a.theta()));
-  };
   double s = 0.0;  // arc length at path[i]
   std::size_t i = 0;
   // The segment holding from_s, and the starting point on it.
@@ -191,7 +188,7 @@ std::optional<LocalGoal> SelectLocalGoal(const GlobalPath& path, const Occupancy
   const double first_length = i + 1 < path.size() ? Distance(path[i], path[i + 1]) : 0.0;
   const double t0 = first_length > 0.0 ? std::clamp((from_s_m - s) / first_length, 0.0, 1.0) : 0.0;
   const double start_s = s + t0 * first_length;
-  if (!consider(t0 > 0.0 ? between(path[i], path[i + 1], t0) : path[i], 0.0)) return best;
+  if (!consider(t0 > 0.0 ? InterpolatePose(path[i], path[i + 1], t0) : path[i], 0.0)) return best;
   for (; i + 1 < path.size(); ++i) {
     const double length = Distance(path[i], path[i + 1]);
     // Samples at most a cell apart, the segment's end pose exactly; the tolerance keeps a path
@@ -201,7 +198,7 @@ std::optional<LocalGoal> SelectLocalGoal(const GlobalPath& path, const Occupancy
       const double t = static_cast<double>(k) / n;
       const double at = s + t * length;
       if (at <= start_s) continue;
-      if (!consider(k == n ? path[i + 1] : between(path[i], path[i + 1], t), at - start_s)) return best;
+      if (!consider(k == n ? path[i + 1] : InterpolatePose(path[i], path[i + 1], t), at - start_s)) return best;
     }
     s += length;
   }

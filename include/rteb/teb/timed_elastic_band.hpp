@@ -138,8 +138,4 @@ class RTEB_TEB_EXPORT TimedElasticBand {
   std::vector<double> dts_;
 };
 
-/// The pose interpolated between a and b at fraction t in [0, 1]: position linear, heading along
-/// the shorter arc.
-RTEB_TEB_EXPORT Pose2 InterpolatePose(const Pose2& a, const Pose2& b, double t);
-
 }  // namespace rteb
