@@ -9,10 +9,23 @@
 
 #include <gtest/gtest.h>
 
+#include "support/scenario_worlds.hpp"
 #include "worlds.hpp"
 
 namespace rteb {
 namespace {
+
+// One control period of the kinematic bicycle model under `command` (ideal actuators; a stop
+// command stands still).
+void DriveBicycle(const DriveCommand& command, double wheelbase_m, double dt_s, RobotState* state) {
+  const double v = command.stop ? 0.0 : command.speed_mps;
+  const double omega = v * std::tan(command.steering_rad) / wheelbase_m;
+  const double th = state->pose.theta();
+  state->pose = Pose2(state->pose.x() + v * std::cos(th + 0.5 * omega * dt_s) * dt_s,
+                      state->pose.y() + v * std::sin(th + 0.5 * omega * dt_s) * dt_s, th + omega * dt_s);
+  state->v_mps = v;
+  state->omega_radps = omega;
+}
 
 // Integrates the kinematic bicycle model under the planner's commands (ideal actuators).
 struct ClosedLoop {
@@ -48,13 +61,7 @@ struct ClosedLoop {
         max_aligning_speed_mps = std::max(max_aligning_speed_mps, std::abs(last.command.speed_mps));
       if (local_goals.empty() || Distance(local_goals.back(), last.diagnostics.local_goal) > 1e-6)
         local_goals.push_back(last.diagnostics.local_goal);
-      const double v = last.command.stop ? 0.0 : last.command.speed_mps;
-      const double omega = v * std::tan(last.command.steering_rad) / L;
-      const double th = state.pose.theta();
-      state.pose = Pose2(state.pose.x() + v * std::cos(th + 0.5 * omega * dt_s) * dt_s,
-                         state.pose.y() + v * std::sin(th + 0.5 * omega * dt_s) * dt_s, th + omega * dt_s);
-      state.v_mps = v;
-      state.omega_radps = omega;
+      DriveBicycle(last.command, L, dt_s, &state);
       if (FootprintCollides(map, fp, state.pose)) {
         collided = true;
         return false;
@@ -439,16 +446,9 @@ TEST(Planner, ARobotDitheringOnAFeasibleBandCountsAsStalled) {
   // the aligner's pose settles in a local minimum where the command flips between about +0.03
   // and -0.03 m/s, above stall_speed_mps, so only its net motion shows the stall.
   OccupancyGrid map(200, 100, 0.1);
-  auto fill = [&map](double x0, double y0, double x1, double y1) {
-    for (int j = 0; j < map.height(); ++j)
-      for (int i = 0; i < map.width(); ++i) {
-        const Eigen::Vector2d c = map.CellCenter(i, j);
-        if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) map.Set(i, j, CellState::kOccupied);
-      }
-  };
-  fill(0.0, 0.0, 20.0, 0.5);
-  fill(9.0, 0.7, 11.0, 1.7);
-  fill(15.0, 0.7, 17.0, 1.7);
+  rteb::testing::FillRect(&map, 0.0, 0.0, 20.0, 0.5);
+  rteb::testing::FillRect(&map, 9.0, 0.7, 11.0, 1.7);
+  rteb::testing::FillRect(&map, 15.0, 0.7, 17.0, 1.7);
   const Pose2 goal(12.675, 1.2, 0.0);
   PlannerOptions o = ParkingOptions(true);
   Planner planner(o);
@@ -462,13 +462,7 @@ TEST(Planner, ARobotDitheringOnAFeasibleBandCountsAsStalled) {
     r = planner.Plan(state, path, map);
     reached = r.status == PlanStatus::kGoalReached;
     stalled = stalled || r.diagnostics.stalled;
-    const double v = r.command.stop ? 0.0 : r.command.speed_mps;
-    const double omega = v * std::tan(r.command.steering_rad) / L;
-    const double th = state.pose.theta();
-    state.pose = Pose2(state.pose.x() + v * std::cos(th + 0.5 * omega * dt) * dt,
-                       state.pose.y() + v * std::sin(th + 0.5 * omega * dt) * dt, th + omega * dt);
-    state.v_mps = v;
-    state.omega_radps = omega;
+    DriveBicycle(r.command, L, dt, &state);
     ASSERT_FALSE(FootprintCollides(map, o.footprint, state.pose)) << k;
   }
   EXPECT_TRUE(reached) << r.BriefReport();

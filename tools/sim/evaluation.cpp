@@ -49,13 +49,6 @@ std::string Fixed(double v, int precision) {
   return buf;
 }
 
-// A setting as given (10, 2.5, 0.3), without trailing zeros.
-std::string Shortest(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
-
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
@@ -843,8 +836,9 @@ std::string ResultsMarkdown(const EvalConfig& config, const ExperimentPlan& plan
   for (std::size_t p = 0; p < plan.planners.size(); ++p)
     md << (p ? ", " : "") << PlannerLabel(plan.planners[p])
        << (plan.planners[p] == "teb" ? " (recovery off)" : " (recovery on)");
-  md << ". Seed " << config.seed << ", control " << Shortest(config.sim.control_rate_hz) << " Hz, time limit "
-     << Shortest(config.sim.time_limit_s) << " s, sensor range " << Fixed(config.sim.sensor_range_m, 1) << " m, "
+  // The rate and the time limit as given (10, 2.5, 0.3), in the JSON's 6-digit form.
+  md << ". Seed " << config.seed << ", control " << JsonNumber(config.sim.control_rate_hz) << " Hz, time limit "
+     << JsonNumber(config.sim.time_limit_s) << " s, sensor range " << Fixed(config.sim.sensor_range_m, 1) << " m, "
      << (config.sim.use_gnss ? "simulated RTK-GPS" : "true pose") << ", goal tolerance "
      << Fixed(config.sim.goal_position_tolerance_m, 2) << " m / " << Fixed(config.sim.goal_heading_tolerance_rad, 2)
      << " rad.\n\n";
