@@ -102,7 +102,7 @@ hybrid_astar:
   heuristic_weight: 5
   tie_breaking: 1.0001
   heuristic_cell_m: 0.2
-  xy_bin_m: 0.5
+  xy_bin_m: 0
   heading_bins: 72
   collision_step_m: 0.05
   goal_position_tolerance_m: 0.2

@@ -3,7 +3,7 @@
 // component's cost, measured there). Counters: expansions, path length, direction changes and
 // whether the plan succeeded (1) — a failed plan is reported, never hidden.
 // BM_ReedsSheppShortest times the analytic shot's path alone over fixed random pose pairs;
-// BM_HybridAStarCarBins the 50 m worlds with 1 m bins.
+// BM_HybridAStarFineBins the 50 m worlds with 0.5 m bins instead of their car's default 1 m.
 #include <memory>
 #include <random>
 #include <string>
@@ -91,13 +91,13 @@ int RegisterAll() {
                                  })
         ->Unit(benchmark::kMillisecond);
   }
-  // The 50 m worlds with the bin size docs/hybrid_astar.md recommends for their 4 m x 2 m car
-  // (1 m), the paper's heuristic and otherwise default options: a side figure; the targets are
-  // measured with the defaults above.
+  // The 50 m worlds with the Hunter 2.0's bins (0.5 m, four times the bins of the default for
+  // their car of 2 m wheelbase), the paper's heuristic and otherwise default options: a side
+  // figure; the targets are measured with the defaults above.
   for (const char* name : {"open50", "wall50"}) {
-    benchmark::RegisterBenchmark((std::string("BM_HybridAStarCarBins/") + name).c_str(),
+    benchmark::RegisterBenchmark((std::string("BM_HybridAStarFineBins/") + name).c_str(),
                                  [name](benchmark::State& st) {
-                                   RunScenario(st, name, HybridAStarHeuristic::kPaper, 1.0);
+                                   RunScenario(st, name, HybridAStarHeuristic::kPaper, 0.5);
                                  })
         ->Unit(benchmark::kMillisecond);
   }

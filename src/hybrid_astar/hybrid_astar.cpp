@@ -81,7 +81,7 @@ bool HybridAStar::Options::IsValid(std::string* why) const {
   if (!positive(heuristic_weight)) return fail("heuristic_weight (lambda_heu) must be finite and > 0");
   if (!(std::isfinite(tie_breaking) && tie_breaking >= 1.0)) return fail("tie_breaking (eta) must be finite and >= 1");
   if (!positive(heuristic_cell_m)) return fail("heuristic_cell_m must be finite and > 0");
-  if (!positive(xy_bin_m)) return fail("xy_bin_m must be finite and > 0");
+  if (!nonnegative(xy_bin_m)) return fail("xy_bin_m must be finite and >= 0 (0: scaled with the vehicle)");
   if (heading_bins < 4 || heading_bins > 3600) return fail("heading_bins must be in [4, 3600]");
   if (!positive(collision_step_m)) return fail("collision_step_m must be finite and > 0");
   if (!positive(goal_position_tolerance_m)) return fail("goal_position_tolerance_m must be finite and > 0");
@@ -476,6 +476,13 @@ struct HybridAStar::Impl {
                static_cast<std::int64_t>(ny), options.heading_bins);
   }
 
+  // The (x, y) bin edge on a map of this resolution (HybridAStar::XyBinFor).
+  double XyBinFor(double resolution_m) const {
+    const double edge =
+        options.xy_bin_m > 0.0 ? options.xy_bin_m : 0.5 * std::max(model.wheelbase_m, options.max_arc_length_m);
+    return SnapToResolution(edge, resolution_m);
+  }
+
   // The motions' sampling step on a map of these bounds.
   double CollisionStep(const MapBounds& bounds) const {
     return std::min(options.collision_step_m, 0.5 * bounds.resolution_m);
@@ -730,6 +737,7 @@ HybridAStar& HybridAStar::operator=(HybridAStar&&) noexcept = default;
 const HybridAStar::Options& HybridAStar::options() const { return impl_->options; }
 const AckermannModel& HybridAStar::model() const { return impl_->model; }
 const std::vector<MotionPrimitive>& HybridAStar::primitives() const { return impl_->primitives; }
+double HybridAStar::XyBinFor(double resolution_m) const { return impl_->XyBinFor(resolution_m); }
 
 HybridAStarResult HybridAStar::Plan(const Pose2& start, const Pose2& goal, const CollisionChecker& checker,
                                     const CancelPredicate& cancel) {
@@ -768,7 +776,7 @@ HybridAStarResult HybridAStar::Impl::PlanFrom(Clock::time_point t0, const Pose2&
 
   const double step = s.CollisionStep(bounds);
   s.PrepareRays(step);
-  s.bin_m = SnapToResolution(o.xy_bin_m, bounds.resolution_m);
+  s.bin_m = s.XyBinFor(bounds.resolution_m);
   s.inv_bin = 1.0 / s.bin_m;
   s.inv_heading_bin = o.heading_bins / kTwoPi;
   s.start_shot_tried = false;

@@ -136,7 +136,7 @@ TEST(HybridAStarOptions, IsValidNamesTheBrokenField) {
       {"heuristic_weight", [](HybridAStar::Options* o) { o->heuristic_weight = 0.0; }},
       {"tie_breaking", [](HybridAStar::Options* o) { o->tie_breaking = 0.99; }},
       {"heuristic_cell_m", [](HybridAStar::Options* o) { o->heuristic_cell_m = -0.2; }},
-      {"xy_bin_m", [](HybridAStar::Options* o) { o->xy_bin_m = 0.0; }},
+      {"xy_bin_m", [](HybridAStar::Options* o) { o->xy_bin_m = -0.5; }},
       {"heading_bins", [](HybridAStar::Options* o) { o->heading_bins = 2; }},
       {"collision_step_m", [](HybridAStar::Options* o) { o->collision_step_m = 0.0; }},
       {"goal_position_tolerance_m", [](HybridAStar::Options* o) { o->goal_position_tolerance_m = 0.0; }},
@@ -159,6 +159,51 @@ TEST(HybridAStarOptions, IsValidNamesTheBrokenField) {
   std::string why;
   EXPECT_FALSE(co.IsValid(&why));
   EXPECT_NE(why.find("safety_margin_m"), std::string::npos);
+}
+
+// xy_bin_m = 0 scales the bin with the vehicle (half the larger of the wheelbase and s_max); a
+// positive value is taken as given; either is rounded to whole map cells.
+TEST(HybridAStarOptions, XyBinScalesWithTheVehicleUnlessGiven) {
+  const HybridAStar hunter(AckermannModel::Hunter2());  // wheelbase 0.65 m < s_max = 1 m
+  EXPECT_DOUBLE_EQ(hunter.XyBinFor(0.1), 0.5);
+  EXPECT_DOUBLE_EQ(hunter.XyBinFor(0.2), 0.6);  // 2.5 cells round to 3
+  EXPECT_DOUBLE_EQ(hunter.XyBinFor(1.0), 1.0);  // never less than a cell
+  AckermannModel car = AckermannModel::Hunter2();
+  car.wheelbase_m = 2.0;
+  EXPECT_DOUBLE_EQ(HybridAStar(car).XyBinFor(0.1), 1.0);
+  HybridAStar::Options long_arcs;
+  long_arcs.max_arc_length_m = 3.0;
+  EXPECT_DOUBLE_EQ(HybridAStar(car, long_arcs).XyBinFor(0.1), 1.5);
+  HybridAStar::Options given;
+  given.xy_bin_m = 0.3;
+  EXPECT_DOUBLE_EQ(HybridAStar(car, given).XyBinFor(0.1), 0.3);
+  EXPECT_DOUBLE_EQ(HybridAStar(car, given).XyBinFor(0.25), 0.25);
+}
+
+// The bin a search uses is the one XyBinFor names: the same search with that edge given
+// explicitly expands exactly the same nodes.
+TEST(HybridAStarOptions, ScaledBinIsTheSearchesBin) {
+  const testing::Scenario s = testing::ScenarioByName("wall_gap");
+  DistanceMap map;
+  ASSERT_TRUE(map.Build(s.grid).ok());
+  const CircleFootprintChecker checker(map, s.vehicle.footprint, CircleFootprintChecker::Options());
+  AckermannModel big = s.vehicle.model;
+  big.wheelbase_m = 1.6;  // 0.8 m bins, not the small robot's 0.5 m
+  HybridAStar scaled(big);
+  ASSERT_DOUBLE_EQ(scaled.XyBinFor(s.grid.resolution()), 0.8);
+  HybridAStar::Options given;
+  given.xy_bin_m = 0.8;
+  HybridAStar explicit_bins(big, given);
+  HybridAStar::Options half;
+  half.xy_bin_m = 0.5;
+  HybridAStar half_bins(big, half);
+  const HybridAStarResult a = scaled.Plan(s.start, s.goal, checker);
+  const HybridAStarResult b = explicit_bins.Plan(s.start, s.goal, checker);
+  const HybridAStarResult c = half_bins.Plan(s.start, s.goal, checker);
+  EXPECT_EQ(a.statistics.expansions, b.statistics.expansions);
+  EXPECT_EQ(a.statistics.nodes_generated, b.statistics.nodes_generated);
+  EXPECT_EQ(a.statistics.path_length_m, b.statistics.path_length_m);
+  EXPECT_NE(a.statistics.nodes_generated, c.statistics.nodes_generated);
 }
 
 TEST(HybridAStarOptions, RejectsInvalidModel) {
@@ -226,6 +271,27 @@ TEST(HybridAStarScenarios, ObstacleAwareHeuristicGoesRoundTheWall) {
   const Planned p = PlanIn(w, o);
   ExpectGoodPath(w, p);
   EXPECT_LT(p.result.statistics.expansions, 2000) << p.result.BriefReport();
+}
+
+// The 50 m worlds' car (2 m wheelbase) searches over 1 m bins by default. The paper's heuristic
+// then still gets through wall50's opening and through narrower ones, 2.4 m for the 2 m wide
+// body, low and high in the wall.
+TEST(HybridAStarScenarios, TheLargeCarsDefaultBinsGetThroughNarrowOpenings) {
+  ASSERT_DOUBLE_EQ(HybridAStar(testing::LargeCar().model).XyBinFor(0.1), 1.0);
+  std::vector<Scenario> worlds = {testing::Wall50()};
+  for (const double opening_y : {20.0, 40.0}) {
+    Scenario s = testing::Open50();
+    s.name = "wall50, a 2.4 m opening from y = " + std::to_string(opening_y);
+    testing::FillRect(&s.grid, 24.5, 0.0, 25.5, opening_y);
+    testing::FillRect(&s.grid, 24.5, opening_y + 2.4, 25.5, 50.0);
+    worlds.push_back(s);
+  }
+  for (const Scenario& s : worlds) {
+    SCOPED_TRACE(s.name);
+    const World w(s);
+    const Planned p = PlanIn(w);
+    ExpectGoodPath(w, p);  // (its exact footprint checks allow no way but the opening)
+  }
 }
 
 TEST(HybridAStarScenarios, WithoutShotsTheGoalToleranceEndsTheSearch) {

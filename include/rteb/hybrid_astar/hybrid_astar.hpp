@@ -172,8 +172,11 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
     double heuristic_cell_m = 0.2;
 
     // ---- Search space ----
-    /// Edge of an (x, y) bin, metres (> 0); rounded to a multiple (>= 1) of the map resolution.
-    double xy_bin_m = 0.5;
+    /// Edge of an (x, y) bin, metres (>= 0); rounded to a multiple (>= 1) of the map resolution.
+    /// 0 (the default) scales the bin with the vehicle: half the larger of the wheelbase and the
+    /// shortest primitive (max_arc_length_m), 0.5 m for the Hunter 2.0 with the paper's s_max and
+    /// 1.0 m for a car of 2 m wheelbase (HybridAStar::XyBinFor gives the edge a search uses).
+    double xy_bin_m = 0.0;
     /// Number of heading bins (>= 4; 72 = 5 degrees).
     int heading_bins = 72;
     /// Largest distance any body point moves between two collision checks, metres; the search
@@ -255,6 +258,10 @@ class RTEB_HYBRID_ASTAR_EXPORT HybridAStar {
   const AckermannModel& model() const;
   /// The control set U the search expands with.
   const std::vector<MotionPrimitive>& primitives() const;
+  /// The (x, y) bin edge a search on a map of cell size `resolution_m` (> 0) uses, metres:
+  /// Options::xy_bin_m, or the vehicle-scaled edge when that is 0, rounded to a whole number
+  /// (>= 1) of map cells.
+  double XyBinFor(double resolution_m) const;
 
  private:
   struct Impl;
