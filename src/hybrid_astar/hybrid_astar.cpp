@@ -547,10 +547,12 @@ struct HybridAStar::Impl {
       ++totals.analytic_shots_bounded;
       return false;
     }
-    *path = rs.Shortest(from, goal);
+    // A path no longer than the bound ends the computation at once: the shortest is no longer.
+    bool within = false;
+    *path = lower >= 0.0 ? rs.ShortestUnlessWithin(from, goal, lower, &within) : rs.Shortest(from, goal);
     if (!path->valid()) return false;
     *distance_bound = std::min(*distance_bound, path->length_m);
-    if (path->length_m <= lower) {
+    if (within || path->length_m <= lower) {
       ++totals.analytic_shots_bounded;
       return false;
     }

@@ -227,17 +227,18 @@ Chains ChainsOf(double x, double y, double phi, double sp, double cp) {
   return c;
 }
 
-// Calls `visit(const UnitWord&)` for every solvable (base word, symmetry) combination.
+// Calls `visit(const UnitWord&)` for every solvable (base word, symmetry) combination until a
+// call returns true; returns whether one did. The backwards variants' chains are made when the
+// first family that needs them comes (a search that stops before never pays for them).
 template <typename Visitor>
-void ForEachWord(double x, double y, double phi, Visitor&& visit) {
+bool ForEachWordUntil(double x, double y, double phi, Visitor&& visit) {
   const double sp = std::sin(phi), cp = std::cos(phi);
-  const double xb = x * cp + y * sp, yb = x * sp - y * cp;
   // chains[backwards][flip][reflect]: the variant (+-bx, +-by, +-phi), whose sin is -sp when
   // reflected (sin is odd, cos even, also in floating point). A time flip mirrors both targets in
   // x: their lengths stay, only their directions are taken again.
   Chains chains[2][2][2];
-  for (int backwards = 0; backwards < 2; ++backwards) {
-    const double bx = backwards ? xb : x, by = backwards ? yb : y;
+  auto make_chains = [&](int backwards) {
+    const double bx = backwards ? x * cp + y * sp : x, by = backwards ? x * sp - y * cp : y;
     for (int reflect = 0; reflect < 2; ++reflect) {
       Chains& c = chains[backwards][0][reflect];
       c = ChainsOf(bx, reflect ? -by : by, reflect ? -phi : phi, reflect ? -sp : sp, cp);
@@ -249,8 +250,14 @@ void ForEachWord(double x, double y, double phi, Visitor&& visit) {
       f.l_dir = std::atan2(f.ly, f.lx);
       f.r_dir = std::atan2(f.ry, f.rx);
     }
-  }
+  };
+  make_chains(0);
+  bool have_backwards = false;
   for (const BaseWordEntry& entry : kBaseWords) {
+    if (entry.also_backwards && !have_backwards) {
+      make_chains(1);
+      have_backwards = true;
+    }
     for (int backwards = 0; backwards < (entry.also_backwards ? 2 : 1); ++backwards) {
       for (int flip = 0; flip < 2; ++flip) {
         for (int reflect = 0; reflect < 2; ++reflect) {
@@ -262,11 +269,21 @@ void ForEachWord(double x, double y, double phi, Visitor&& visit) {
             if (reflect) seg.type = Mirror(seg.type);
           }
           if (backwards) std::reverse(w.seg.begin(), w.seg.begin() + w.n);
-          visit(w);
+          if (visit(w)) return true;
         }
       }
     }
   }
+  return false;
+}
+
+// Calls `visit(const UnitWord&)` for every solvable (base word, symmetry) combination.
+template <typename Visitor>
+void ForEachWord(double x, double y, double phi, Visitor&& visit) {
+  ForEachWordUntil(x, y, phi, [&](const UnitWord& w) {
+    visit(w);
+    return false;
+  });
 }
 
 double UnitLength(const UnitWord& w) {
@@ -360,6 +377,25 @@ ReedsSheppPath ReedsShepp::Shortest(const Pose2& from, const Pose2& to) const {
       best_len = len;
       best = w;
     }
+  });
+  return ToPath(best, radius_);
+}
+
+ReedsSheppPath ReedsShepp::ShortestUnlessWithin(const Pose2& from, const Pose2& to, double limit_m,
+                                                bool* within) const {
+  *within = false;
+  if (!from.IsFinite() || !to.IsFinite() || !(limit_m >= 0.0)) return Shortest(from, to);
+  double x, y, phi;
+  Normalise(from, to, radius_, &x, &y, &phi);
+  UnitWord best;
+  double best_len = std::numeric_limits<double>::infinity();
+  *within = ForEachWordUntil(x, y, phi, [&](const UnitWord& w) {
+    const double len = UnitLength(w);
+    if (len < best_len) {
+      best_len = len;
+      best = w;
+    }
+    return len * radius_ <= limit_m;  // (the length as ToPath states it)
   });
   return ToPath(best, radius_);
 }

@@ -226,6 +226,42 @@ TEST(ReedsShepp, LengthsHaveTheKnownSymmetries) {
   }
 }
 
+// ShortestUnlessWithin: Shortest() exactly when the limit is below the distance; otherwise a
+// path no longer than the limit (not always the shortest) that ends at the target.
+TEST(ReedsShepp, ShortestUnlessWithinStopsAtTheFirstPathWithinTheLimit) {
+  std::mt19937 rng(17);
+  const ReedsShepp rs(2.5);
+  int not_shortest = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Pose2 a = RandomPose(rng, 12.0), b = RandomPose(rng, 12.0);
+    const ReedsSheppPath shortest = rs.Shortest(a, b);
+    bool within = true;
+    for (const double below : {-1.0, 0.0, shortest.length_m * (1.0 - 1e-9) - 1e-9}) {
+      const ReedsSheppPath p = rs.ShortestUnlessWithin(a, b, below, &within);
+      EXPECT_FALSE(within);
+      ASSERT_EQ(p.num_segments, shortest.num_segments);
+      EXPECT_EQ(p.length_m, shortest.length_m);
+      EXPECT_EQ(p.Word(), shortest.Word());
+    }
+    std::uniform_real_distribution<double> extra(0.0, 20.0);
+    const double limit = shortest.length_m + extra(rng);
+    const ReedsSheppPath p = rs.ShortestUnlessWithin(a, b, limit, &within);
+    EXPECT_TRUE(within);
+    EXPECT_LE(p.length_m, limit);
+    EXPECT_GE(p.length_m, shortest.length_m);
+    EXPECT_LT(PoseError(ReedsShepp::EndPose(a, p), b), 1e-6);
+    if (p.length_m > shortest.length_m + 1e-9) ++not_shortest;
+  }
+  EXPECT_GT(not_shortest, 0) << "every early stop found the shortest path: the limit is not used";
+  bool within = true;
+  const ReedsSheppPath nan_limit = rs.ShortestUnlessWithin(Pose2(), Pose2(3.0, 1.0, 0.5), std::nan(""), &within);
+  EXPECT_FALSE(within);
+  EXPECT_EQ(nan_limit.length_m, rs.Shortest(Pose2(), Pose2(3.0, 1.0, 0.5)).length_m);
+  const ReedsSheppPath bad = rs.ShortestUnlessWithin(Pose2(std::nan(""), 0.0, 0.0), Pose2(), 100.0, &within);
+  EXPECT_FALSE(within);
+  EXPECT_FALSE(bad.valid());
+}
+
 TEST(ReedsShepp, TriangleInequality) {
   std::mt19937 rng(5);
   const ReedsShepp rs(1.0);

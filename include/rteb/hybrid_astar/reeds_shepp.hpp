@@ -64,6 +64,12 @@ class RTEB_HYBRID_ASTAR_EXPORT ReedsShepp {
   /// The shortest path from `from` to `to` (always exists for finite poses). For non-finite
   /// poses the result is not valid().
   ReedsSheppPath Shortest(const Pose2& from, const Pose2& to) const;
+  /// Shortest(), unless some path is no longer than `limit_m`: the words are tried in a fixed
+  /// order, and the first one found no longer than the limit is returned at once with *within
+  /// true (its length then bounds the distance from above; it need not be the shortest). With
+  /// *within false the result is Shortest()'s. For a caller that only needs to know whether the
+  /// distance exceeds a limit, and the shortest path when it does.
+  ReedsSheppPath ShortestUnlessWithin(const Pose2& from, const Pose2& to, double limit_m, bool* within) const;
   /// Length of the shortest path, metres (+infinity for non-finite poses).
   double Distance(const Pose2& from, const Pose2& to) const;
   /// Every word that has a solution for this pose pair (one path per solvable word, up to 48),
