@@ -152,9 +152,10 @@ Result<GreyImage> ReadPgm(const std::string& path) {
     for (std::size_t i = 0; i < count; ++i) {
       long v = 0;
       const Token t = reader.ReadUnsigned(65535, &v);
-      const std::string where = " at pixel " + std::to_string(i) + " of " + std::to_string(count);
-      if (t == Token::kTooLarge) return fail("pixel value over 65535" + where);
-      if (t != Token::kOk) return fail("truncated or non-numeric ASCII raster" + where);
+      if (t != Token::kOk) {
+        const std::string where = " at pixel " + std::to_string(i) + " of " + std::to_string(count);
+        return fail((t == Token::kTooLarge ? "pixel value over 65535" : "truncated or non-numeric ASCII raster") + where);
+      }
       if (v > maxval) return fail("pixel value " + std::to_string(v) + " exceeds maxval " + std::to_string(maxval));
       img.pixels[i] = static_cast<std::uint16_t>(v);
     }
