@@ -548,8 +548,9 @@ struct HybridAStar::Impl {
       return false;
     }
     // A path no longer than the bound ends the computation at once: the shortest is no longer.
+    // (Before the bound is built, lower = -1 stops nothing.)
     bool within = false;
-    *path = lower >= 0.0 ? rs.ShortestUnlessWithin(from, goal, lower, &within) : rs.Shortest(from, goal);
+    *path = rs.ShortestUnlessWithin(from, goal, lower, &within);
     if (!path->valid()) return false;
     *distance_bound = std::min(*distance_bound, path->length_m);
     if (within || path->length_m <= lower) {

@@ -361,6 +361,13 @@ ReedsShepp::ReedsShepp(double turning_radius_m) : radius_(turning_radius_m) {
 }
 
 ReedsSheppPath ReedsShepp::Shortest(const Pose2& from, const Pose2& to) const {
+  bool within;
+  return ShortestUnlessWithin(from, to, -1.0, &within);  // (no path is shorter than 0)
+}
+
+ReedsSheppPath ReedsShepp::ShortestUnlessWithin(const Pose2& from, const Pose2& to, double limit_m,
+                                                bool* within) const {
+  *within = false;
   if (!from.IsFinite() || !to.IsFinite()) {
     ReedsSheppPath invalid;
     invalid.length_m = std::numeric_limits<double>::infinity();
@@ -371,24 +378,7 @@ ReedsSheppPath ReedsShepp::Shortest(const Pose2& from, const Pose2& to) const {
   Normalise(from, to, radius_, &x, &y, &phi);
   UnitWord best;
   double best_len = std::numeric_limits<double>::infinity();
-  ForEachWord(x, y, phi, [&](const UnitWord& w) {
-    const double len = UnitLength(w);
-    if (len < best_len) {
-      best_len = len;
-      best = w;
-    }
-  });
-  return ToPath(best, radius_);
-}
-
-ReedsSheppPath ReedsShepp::ShortestUnlessWithin(const Pose2& from, const Pose2& to, double limit_m,
-                                                bool* within) const {
-  *within = false;
-  if (!from.IsFinite() || !to.IsFinite() || !(limit_m >= 0.0)) return Shortest(from, to);
-  double x, y, phi;
-  Normalise(from, to, radius_, &x, &y, &phi);
-  UnitWord best;
-  double best_len = std::numeric_limits<double>::infinity();
+  // (A negative or NaN limit never stops the search: every word is solved.)
   *within = ForEachWordUntil(x, y, phi, [&](const UnitWord& w) {
     const double len = UnitLength(w);
     if (len < best_len) {
