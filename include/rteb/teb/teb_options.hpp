@@ -4,6 +4,7 @@
 #include <string>
 
 #include "rteb/core/ackermann_model.hpp"
+#include "rteb/core/angle.hpp"
 #include "rteb/core/collision.hpp"
 #include "rteb/core/footprint.hpp"
 
@@ -75,7 +76,7 @@ struct FeasibilityOptions {
   /// band's non-holonomic term is soft; on an arc of a bicycle the chord is the mean heading.
   /// In (0, pi/2]; pi/2 (the default) turns the check off: at 0.35 rad it made the planner's
   /// recovery run twice as often in closed loop for fewer successes (docs/teb.md).
-  double nonholonomic_tolerance_rad = 1.5707963267948966;
+  double nonholonomic_tolerance_rad = kPi / 2.0;
   /// How unknown and out-of-map cells count in the footprint collision check.
   CollisionPolicy collision_policy;
 
@@ -98,7 +99,7 @@ struct FeasibilityOptions {
     if (!(std::isfinite(turning_radius_tolerance) && turning_radius_tolerance >= 0.0 &&
           turning_radius_tolerance < 1.0))
       return fail("turning_radius_tolerance must be in [0, 1)");
-    if (!(nonholonomic_tolerance_rad > 0.0 && nonholonomic_tolerance_rad <= 1.5707963267948966))
+    if (!(nonholonomic_tolerance_rad > 0.0 && nonholonomic_tolerance_rad <= kPi / 2.0))
       return fail("nonholonomic_tolerance_rad must be in (0, pi/2]");
     return true;
   }
